@@ -286,3 +286,26 @@ def test_logging_decimation_and_unknown_signal():
 
     with pytest.raises(FesError, match="cannot log 'clk.x'"):
         Engine(g).run(1.0, log=["clk.x"])
+
+
+@pytest.mark.parametrize("kernel_mode", ["numba", "numpy"])
+def test_a_graph_run_twice_flies_the_same_runs(kernel_mode):
+    """Every block starts its state and its noise afresh at each run: the fault-free flight in turbulence with
+    both reference filters, simulated twice on one graph, gives the same bits (the turbulence's noise once
+    carried on from the first run)."""
+    from fes import kernels
+    from fes.db import load
+    from fes.graph.assemble import assemble
+
+    saved = kernels.use(kernel_mode)
+    try:
+        asm = assemble(load(), "sc_fault_free", 3, seed=2, unit_points="random",
+                       extra_members=["hinf_global", "kalman_cusum"])
+    finally:
+        kernels.use(saved)
+    names = [f"{b}.{p}" for b, blk in asm.graph.blocks.items() for p in blk.outputs]
+    first = Engine(asm.graph).run(0.3, log=names)
+    again = Engine(asm.graph).run(0.3, log=names)
+    assert asm.graph.blocks["turb_moderate"].intensity != "none"
+    for name in names:
+        np.testing.assert_array_equal(again.signals[name], first.signals[name], err_msg=name)

@@ -312,6 +312,9 @@ class WindBlock(Block):
         n = self.n_runs
         z = {"gust_distance": np.zeros(n), "gust": np.zeros((n, 3)), "gust_rates": np.zeros((n, 3))}
         if self._turbulent:
+            # every simulation of the block starts its white noise from the beginning (a graph run twice
+            # flies the same turbulence)
+            self._noise = NoiseBuffer(self.ctx.streams("turbulence"), (4,))
             normal = self.ctx.streams("turbulence_start").standard_normal((6,))
             s = dryden_stationary(normal.reshape(n, 6))
             # the first output needs the scales at the start: from the operating point of the inputs where
