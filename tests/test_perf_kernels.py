@@ -68,12 +68,12 @@ def test_rcam_kernel_matches_numpy(per_run):
     ev = rcam.evaluate(x, u, c, wind, gust, rates)
     K = kr.pack(c, n)
     assert K.shape[0] == (n if per_run else 1)
-    xdot, aux = np.empty((n, 14)), np.empty((n, 10))
+    xdot, aux = np.empty((n, 14)), np.empty((n, 11))
     kr.evaluate(x, u, wind, gust, rates, K, xdot, aux)
     assert _rel(xdot, ev.xdot) < 1e-12
     ref = rcam.outputs(x, u, c, wind, gust, rates)
-    out, k1 = np.empty((25, n)), np.empty((n, 14))
-    kr.outputs(x, u, wind, gust, rates, K, out, k1)
+    out, k1, trig = np.empty((25, n)), np.empty((n, 14)), np.empty((n, 6))
+    kr.outputs(x, u, wind, gust, rates, K, np.ones(25, dtype=bool), out, k1, trig)
     for j, name in enumerate(kr._STATE_PORTS + kr.AIR_DATA_ROWS):
         assert _rel(out[j], ref[name]) < 1e-12, name
     np.testing.assert_array_equal(k1, xdot)
@@ -86,8 +86,12 @@ def test_rcam_kernel_matches_numpy(per_run):
     a4 = f(x + h * a3)
     want = x + (h / 6.0) * (a1 + 2.0 * (a2 + a3) + a4)
     got = np.empty((n, 14))
-    kr.rk4_step(x, u, wind, gust, rates, K, h, k1, True, got)
+    kr.rk4_step(x, u, wind, gust, rates, K, h, k1, trig, True, got)
     assert _rel(got - x, want - x) < 1e-9  # the increment, relative: the state itself would hide errors
+    # without the first stage, the step computes it (and the attitude's sin and cos) itself: the same bits
+    again = np.empty((n, 14))
+    kr.rk4_step(x, u, wind, gust, rates, K, h, np.empty((n, 14)), np.empty((n, 6)), False, again)
+    np.testing.assert_array_equal(again, got)
 
 
 def test_rcam_constant_density_matches_numpy():
@@ -95,11 +99,59 @@ def test_rcam_constant_density_matches_numpy():
 
     x, u, _ = _states(8, seed=4)
     c = RcamConstants(density_model="constant")
-    xdot, aux = np.empty((8, 14)), np.empty((8, 10))
+    xdot, aux = np.empty((8, 14)), np.empty((8, 11))
     z = np.zeros((8, 3))
     kr.evaluate(x, u, z, z, z, kr.pack(c, 8), xdot, aux)
     assert _rel(xdot, rcam.derivative(x, u, c)) < 1e-12
     np.testing.assert_array_equal(aux[:, 3], 1.225)
+    assert np.isnan(aux[:, 10]).all()  # no ISA pressure with the constant density
+
+
+def test_rcam_stage_attitude_series_matches_the_library():
+    """The RK4 stages' sin and cos of an Euler angle a small step from the step's (the angle-sum identities
+    with a short series) agree with the library's to a few ulp over the range of steps it is used for, and
+    the library's own values are taken beyond it."""
+    from fes.kernels import rcam as kr
+
+    rng = np.random.default_rng(7)
+    base = rng.uniform(-np.pi, np.pi, 4000)
+    step = rng.uniform(-kr._SMALL_STEP, kr._SMALL_STEP, 4000) * rng.choice([1.0, 1e-3, 1e-9], 4000)
+    angle = base + step
+    for b, a in zip(base, angle):
+        s, c = kr._shifted(np.sin(b), np.cos(b), b, a)
+        assert abs(s - np.sin(a)) <= 4e-16 and abs(c - np.cos(a)) <= 4e-16
+    far = 0.3
+    assert kr._shifted(np.sin(0.1), np.cos(0.1), 0.1, 0.1 + far) == (np.sin(0.1 + far), np.cos(0.1 + far))
+
+
+def test_rcam_block_computes_only_the_outputs_read(db, mode):
+    """The compiled RCAM block computes the air data and flight path only where someone reads them (a wire,
+    the log, an observer that says what it reads); what it computes is what it computes with every output."""
+    mode("numba")
+    asm = assemble(db, "sc_fault_free", 4, seed=1, unit_points="random")
+    eng = Engine(asm.graph)
+    kernel = asm.graph.blocks["rcam"]._kernel
+    res = eng.run(0.5, log=["rcam.cas"])
+    selected = {name for j, name in kernel._names}
+    assert "cas" in selected and "track" not in selected and "gamma" not in selected
+    seen = []
+    res_all = Engine(asm.graph).run(0.5, log=["rcam.cas"], observers=[lambda k, t, s: seen.append(s["rcam.track"])])
+    assert {name for j, name in kernel._names} == set(kr_names())
+    np.testing.assert_array_equal(res.signals["rcam.cas"], res_all.signals["rcam.cas"])
+    assert np.isfinite(seen[-1]).all()
+
+    def declared(k, t, s):
+        seen.append(s["rcam.gamma"])
+
+    declared.signals = ("rcam.gamma",)
+    Engine(asm.graph).run(0.1, observers=[declared])
+    assert {"gamma", "cas"} <= {name for j, name in kernel._names} and "track" not in {n for j, n in kernel._names}
+
+
+def kr_names():
+    from fes.kernels import rcam as kr
+
+    return kr._STATE_PORTS + kr.AIR_DATA_ROWS
 
 
 def _fly(db, scenario, n, duration, run_indices=None, seed=3):

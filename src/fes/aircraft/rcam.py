@@ -401,7 +401,9 @@ def evaluate(x, controls, c: RcamConstants, wind=None, gust=None, gust_rates=Non
     d_a = _sum4(share * PANEL_SIDE * panels)
 
     cbar, s_w, s_t, l_t = c.cbar, c.wing_area, c.tail_area, c.tail_arm
-    sa, ca = np.sin(alpha), np.cos(alpha)
+    # sin and cos of alpha = atan2(wa, ua) from the velocity components (two library calls fewer)
+    inv_uw = 1.0 / np.sqrt(ua * ua + wa * wa)
+    sa, ca = wa * inv_uw, ua * inv_uw
 
     # lift: wing-body (linear, then the post-stall cubic) and tailplane
     a3, a2, a1, a0 = (np.asarray(c.poststall)[..., i] for i in range(4))
@@ -643,6 +645,11 @@ class RcamBlock(Block):
             out = outputs(x, controls, self.constants, wind, gust, rates)
         out["state"] = x
         return out
+
+    def select_outputs(self, ports):
+        """On the compiled path the air data and flight path outputs nobody reads are not computed."""
+        if self._kernel is not None:
+            self._kernel.select(ports)
 
     def integrate(self, t, h, x, z, u):
         """One RK4 step with the inputs held (see :meth:`fes.graph.block.Block.integrate`): the compiled

@@ -286,6 +286,8 @@ class AlarmRecorder:
         self.n_alarms = int(np.prod(block.outputs["alarms"].shape, dtype=int))
         self.prev = np.zeros((n, self.n_alarms), dtype=bool)
         self.watch = [f"{block.name}.{p}" for p in ("residuals", "alarms", "estimates") if p in block.outputs]
+        #: what it reads (so the engine computes no output for it alone)
+        self.signals = tuple(self.watch)
         self.nan_time = np.full(n, np.nan)
         self._rows: list[np.ndarray] = []
         self._cols: list[np.ndarray] = []

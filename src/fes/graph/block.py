@@ -337,6 +337,14 @@ class Block:
         """
         return None
 
+    def select_outputs(self, ports: set[str] | None) -> None:
+        """Optional: compute only the output ports in ``ports`` from now on, or all of them for None.
+
+        Before a run the engine passes the ports someone reads (wired to an input, logged, or declared by every
+        observer, :data:`fes.graph.engine.Observer`). A block whose outputs cost different amounts (RCAM's air
+        data) may then leave the others out of what :meth:`output` returns; the default computes them all.
+        """
+
     # -- fusion -------------------------------------------------------------------------------------------
     def fusion_key(self) -> Hashable | None:
         """Optional: a key under which this block may be computed together with others (see :meth:`fuse`).

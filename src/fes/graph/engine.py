@@ -107,6 +107,9 @@ class SignalView(Mapping):
 
 
 Observer = Callable[[int, float, SignalView], None]
+"""An engine observer: ``f(k, t, signals)`` after every major output pass. One that has an attribute ``signals``
+(the ``block.port`` names it reads) lets the blocks skip outputs nobody reads (:meth:`Block.select_outputs`);
+without it every output is computed."""
 
 
 class Engine:
@@ -176,6 +179,7 @@ class Engine:
                           and name not in fused_members] + [g for g in self._fused if g not in self.schedule.linear]
         #: the linear subsystem's group name and its members (their states leave the engine's RK4)
         self._linear = [(g, self.schedule.groups[g]) for g in self.schedule.linear]
+        self._selected: dict[str, set[str]] = {}
 
     # ------------------------------------------------------------------------------------------------------
     def initial_state(self) -> tuple[np.ndarray, dict[str, dict]]:
@@ -231,17 +235,11 @@ class Engine:
         observers = list(observers)
         blocks = self.graph.blocks
         h = self.h
+        self._select_outputs(log, observers)
         # what each call needs, resolved once (bound methods now: a wrapper installed on a block before the
         # run, such as the campaign's design guard, is what gets called)
         plan = self._plan(self.schedule.calls)
         stage_plan = self._plan(self.schedule.stage_calls)
-        for g, members in self._linear:  # a linear subsystem computes the outputs someone reads
-            if observers:
-                self._fused[g].select_outputs(None)
-            else:
-                inside = set(members)
-                wanted = {src for (dst, _), src in self.graph.wires.items() if src[0] in inside and dst not in inside}
-                self._fused[g].select_outputs(wanted | {split_signal(name) for name in log})
         updates = []
         for name in self._updating:
             fused = self._fused.get(name)
@@ -320,6 +318,33 @@ class Engine:
     def _u(self, name: str, sig) -> dict[str, np.ndarray]:
         return {p: sig[src] for p, src in self._inputs[name]}
 
+    def _select_outputs(self, log, observers) -> None:
+        """Tell the linear subsystems and the blocks that select their outputs which ones someone reads: a
+        wire from outside, the log, the observers (all of them, unless each says what it reads)."""
+        observed = set()
+        for obs in observers:
+            names = getattr(obs, "signals", None)
+            if names is None:
+                observed = None
+                break
+            for name in names:
+                self._check_signal(name)
+            observed.update(split_signal(name) for name in names)
+        read = None if observed is None else observed | {split_signal(name) for name in log}
+        for g, members in self._linear:  # a linear subsystem computes the outputs read outside it
+            inside = set(members)
+            wired = {src for (dst, _), src in self.graph.wires.items() if src[0] in inside and dst not in inside}
+            self._fused[g].select_outputs(None if read is None else wired | read)
+        wired = set(self.graph.wires.values())
+        #: block -> the ports it computes (blocks that select their outputs)
+        self._selected = {}
+        for name, b in self.graph.blocks.items():
+            if type(b).select_outputs is not Block.select_outputs:
+                ports = None if read is None else {p for (bn, p) in wired | read if bn == name}
+                b.select_outputs(ports)
+                if ports is not None:
+                    self._selected[name] = ports
+
     def _plan(self, calls: tuple[Call, ...]) -> list[tuple]:
         """Per call: (name, output method, state slice, inputs, (signal key, port) pairs, period, held, kind),
         kind 0 for a block, 1 for a fused group, 2 for a linear subsystem."""
@@ -334,8 +359,9 @@ class Engine:
                              self._period[c.block], not linear, 2 if linear else 1))  # fmt: skip
             else:
                 b = blocks[c.block]
+                ports = [p for p in c.ports if p in self._selected.get(c.block, b.outputs)]
                 plan.append((c.block, b.output, self._slices.get(c.block), self._inputs[c.block],
-                             tuple(((c.block, p), p) for p in c.ports), self._period[c.block], b.held, 0))
+                             tuple(((c.block, p), p) for p in ports), self._period[c.block], b.held, 0))
         return plan
 
     def _pass(self, plan, t, x, z, sig, major: int | None, check: bool) -> None:

@@ -122,26 +122,57 @@ def _pressure(h):
     return _P_TROP * math.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
 
 
-@jit(inline=True)
-def _density(h):
-    return _RHO0 * (_pressure(h) * _INV_P0) * (_T0 / _temperature(h))
-
-
 # -- the model at one instant -------------------------------------------------------------------------------------
 
 
+#: the largest angle step (rad) over which :func:`_shifted` uses its series: 0.02 rad, 2 rad/s over RK4's
+#: full step of 0.01 s; the series' first omitted terms are then below 1e-18 of the result
+_SMALL_STEP = 0.02
+
+
 @jit(inline=True)
-def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux):
-    """RCAM at state ``x`` (14,) and controls ``ctl`` (8,) of one run: ``xdot`` (14,), and ``aux`` (10,) =
-    alpha, beta, tas, rho, specific force (3), ground velocity north-east-down (3)."""
+def _shifted(s, c, base, angle):
+    """``sin(angle), cos(angle)`` from ``s, c`` = ``sin(base), cos(base)``, for the RK4 stages, whose Euler angles
+    differ from the step's by a small ``d``: the angle-sum identities with the series of ``sin d``, ``cos d``
+    to their 7th and 6th powers (the library's functions where ``d`` is not small). Agrees with the library
+    to a few ulp, for a quarter of the cost."""
+    d = angle - base
+    if abs(d) > _SMALL_STEP:
+        return math.sin(angle), math.cos(angle)
+    d2 = d * d
+    sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    return s * cd + c * sd, c * cd - s * sd
+
+
+@jit(inline=True)
+def _attitude(x, trig):
+    """``trig`` (6,) = sin and cos of phi, theta, psi of state ``x``."""
+    trig[0], trig[1] = math.sin(x[6]), math.cos(x[6])
+    trig[2], trig[3] = math.sin(x[7]), math.cos(x[7])
+    trig[4], trig[5] = math.sin(x[8]), math.cos(x[8])
+
+
+@jit(inline=True)
+def _attitude_near(x, base, trig0, trig):
+    """``trig`` (6,) of state ``x`` from ``trig0``, those of the nearby state ``base`` (:func:`_shifted`)."""
+    trig[0], trig[1] = _shifted(trig0[0], trig0[1], base[6], x[6])
+    trig[2], trig[3] = _shifted(trig0[2], trig0[3], base[7], x[7])
+    trig[4], trig[5] = _shifted(trig0[4], trig0[5], base[8], x[8])
+
+
+@jit(inline=True)
+def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux, trig):
+    """RCAM at state ``x`` (14,) and controls ``ctl`` (8,) of one run: ``xdot`` (14,), and ``aux`` (11,) =
+    alpha, beta, tas, rho, specific force (3), ground velocity north-east-down (3), static pressure (Pa,
+    ISA; NaN with the constant density). ``trig`` (6,) holds sin and cos of the Euler angles of ``x``."""
     u, v, w = x[0], x[1], x[2]
     p, q, r = x[3], x[4], x[5]
-    phi, theta, psi = x[6], x[7], x[8]
     h = x[11]
 
-    sphi, cphi = math.sin(phi), math.cos(phi)
-    sth, cth = math.sin(theta), math.cos(theta)
-    spsi, cpsi = math.sin(psi), math.cos(psi)
+    sphi, cphi = trig[0], trig[1]
+    sth, cth = trig[2], trig[3]
+    spsi, cpsi = trig[4], trig[5]
     r00, r01, r02 = cth * cpsi, cth * spsi, -sth
     r10, r11, r12 = sphi * sth * cpsi - cphi * spsi, sphi * sth * spsi + cphi * cpsi, sphi * cth
     r20, r21, r22 = cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth
@@ -158,7 +189,11 @@ def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux):
     alpha = math.atan2(wa, ua)
     inv_tas = 1.0 / tas
     beta = math.asin(min(max(va * inv_tas, -1.0), 1.0))
-    rho = k[RHO0] if k[DENSITY_CONSTANT] != 0.0 else _density(h)
+    if k[DENSITY_CONSTANT] != 0.0:
+        rho, pressure = k[RHO0], math.nan
+    else:
+        pressure = _pressure(h)
+        rho = _RHO0 * (pressure * _INV_P0) * (_T0 / _temperature(h))
     qbar = 0.5 * rho * va_sq
 
     side0, side1, side2, side3 = -1.0, -1.0, 1.0, 1.0
@@ -169,7 +204,8 @@ def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux):
     d_a = w0 * side0 * pn0 + w1 * side1 * pn1 + w2 * side2 * pn2 + w3 * side3 * pn3
 
     cbar, s_w, l_t = k[CBAR], k[S_W], k[L_T]
-    sa, ca = math.sin(alpha), math.cos(alpha)
+    inv_uw = 1.0 / math.sqrt(ua * ua + wa * wa)
+    sa, ca = wa * inv_uw, ua * inv_uw
 
     if alpha <= k[ALPHA_SW]:
         cl_wb = k[LIFT_SLOPE] * (alpha - k[ALPHA_L0])
@@ -266,82 +302,102 @@ def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux):
     aux[7] = v_n
     aux[8] = v_e
     aux[9] = v_d
+    aux[10] = pressure
 
 
 @jit
 def evaluate(x, controls, wind, gust, rates, K, xdot, aux):
     """:func:`_evaluate` for every run: ``x`` (n, 14), ``controls`` (n, 8), winds (n, 3), ``K`` (R, N_CONST);
-    writes ``xdot`` (n, 14) and ``aux`` (n, 10)."""
+    writes ``xdot`` (n, 14) and ``aux`` (n, 11)."""
     shared = K.shape[0] == 1
+    trig = np.empty(6)
     for i in range(x.shape[0]):
-        _evaluate(x[i], controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux[i])
+        _attitude(x[i], trig)
+        _evaluate(x[i], controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux[i], trig)
 
 
 #: rows of :func:`outputs`' result after the 14 states
 AIR_DATA_ROWS = ("alpha", "beta", "tas", "cas", "mach", "nx", "ny", "nz", "gamma", "track", "ground_speed")
+_CAS, _MACH, _GAMMA_ROW, _TRACK, _GROUND_SPEED = (14 + AIR_DATA_ROWS.index(n) for n in
+                                                  ("cas", "mach", "gamma", "track", "ground_speed"))
 
 
 @jit
-def outputs(x, controls, wind, gust, rates, K, out, xdot):
+def outputs(x, controls, wind, gust, rates, K, rows, out, xdot, trig):
     """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of`: ``out`` (25, n) = the 14 states, then
-    :data:`AIR_DATA_ROWS`; ``xdot`` (n, 14) the derivative at ``x`` (RK4's first stage)."""
+    :data:`AIR_DATA_ROWS`, the rows where ``rows`` (25,) is true (the others are left as they are: the air data
+    and flight path cost some ten library calls, for signals a scenario may not read); ``xdot`` (n, 14) the
+    derivative at ``x`` (RK4's first stage) and ``trig`` (n, 6) sin and cos of its Euler angles."""
     shared = K.shape[0] == 1
-    aux = np.empty(10)
+    aux = np.empty(11)
+    want_cas, want_mach = rows[_CAS], rows[_MACH]
+    want_path = rows[_GAMMA_ROW] or rows[_TRACK] or rows[_GROUND_SPEED]
     for i in range(x.shape[0]):
         xi = x[i]
-        _evaluate(xi, controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux)
+        _attitude(xi, trig[i])
+        _evaluate(xi, controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux, trig[i])
         for j in range(14):
             out[j, i] = xi[j]
         h = xi[11]
         tas = aux[2]
-        temp = _temperature(h)
-        a = math.sqrt(_GAMMA * _R_AIR * temp)
-        m = tas / a
-        qc = _pressure(h) * math.expm1(_K_QC * math.log1p(_HALF_GM1 * (m * m)))
-        vn, ve, vd = aux[7], aux[8], aux[9]
-        horizontal = math.hypot(vn, ve)
         out[14, i] = aux[0]
         out[15, i] = aux[1]
         out[16, i] = tas
-        out[17, i] = _A0 * math.sqrt(_TWO_GM1 * math.expm1(_K_CAS * math.log1p(qc / _P0)))
-        out[18, i] = tas / a
+        if want_cas or want_mach:
+            temp = _temperature(h)
+            a = math.sqrt(_GAMMA * _R_AIR * temp)
+            m = tas / a
+            if want_cas:
+                pressure = _pressure(h) if math.isnan(aux[10]) else aux[10]  # NaN: constant density
+                qc = pressure * math.expm1(_K_QC * math.log1p(_HALF_GM1 * (m * m)))
+                out[17, i] = _A0 * math.sqrt(_TWO_GM1 * math.expm1(_K_CAS * math.log1p(qc / _P0)))
+            out[18, i] = tas / a
         out[19, i] = aux[4]
         out[20, i] = aux[5]
         out[21, i] = -aux[6]
-        out[22, i] = math.atan2(-vd, horizontal)
-        out[23, i] = math.atan2(ve, vn)
-        out[24, i] = math.sqrt(horizontal * horizontal + vd * vd)
+        if want_path:
+            vn, ve, vd = aux[7], aux[8], aux[9]
+            horizontal = math.hypot(vn, ve)
+            out[22, i] = math.atan2(-vd, horizontal)
+            out[23, i] = math.atan2(ve, vn)
+            out[24, i] = math.sqrt(horizontal * horizontal + vd * vd)
 
 
 @jit
-def rk4_step(x, controls, wind, gust, rates, K, h, k1, have_k1, x_next):
+def rk4_step(x, controls, wind, gust, rates, K, h, k1, trig, have_k1, x_next):
     """One classic RK4 step of RCAM with the inputs held, as the engine's RK4 computes it element by element:
-    ``x_next = x + h/6 (k1 + 2 (k2 + k3) + k4)``. ``k1`` (n, 14) is the derivative at ``x`` where
-    ``have_k1`` (from :func:`outputs`), else scratch it computes."""
+    ``x_next = x + h/6 (k1 + 2 (k2 + k3) + k4)``. ``k1`` (n, 14) is the derivative at ``x`` and ``trig``
+    (n, 6) the sin and cos of its Euler angles where ``have_k1`` (from :func:`outputs`), else scratch it
+    computes. The stages take their attitude's sin and cos from ``trig`` (:func:`_shifted`)."""
     shared = K.shape[0] == 1
     n = x.shape[0]
-    aux = np.empty(10)
+    aux = np.empty(11)
     xs = np.empty(14)
     k2 = np.empty(14)
     k3 = np.empty(14)
     k4 = np.empty(14)
+    ts = np.empty(6)
     half = 0.5 * h
     sixth = h / 6.0
     for i in range(n):
         xi, ci, wi, gi, ri = x[i], controls[i], wind[i], gust[i], rates[i]
         ki = K[0] if shared else K[i]
-        d1 = k1[i]
+        d1, t0 = k1[i], trig[i]
         if not have_k1:
-            _evaluate(xi, ci, wi, gi, ri, ki, d1, aux)
+            _attitude(xi, t0)
+            _evaluate(xi, ci, wi, gi, ri, ki, d1, aux, t0)
         for j in range(14):
             xs[j] = xi[j] + half * d1[j]
-        _evaluate(xs, ci, wi, gi, ri, ki, k2, aux)
+        _attitude_near(xs, xi, t0, ts)
+        _evaluate(xs, ci, wi, gi, ri, ki, k2, aux, ts)
         for j in range(14):
             xs[j] = xi[j] + half * k2[j]
-        _evaluate(xs, ci, wi, gi, ri, ki, k3, aux)
+        _attitude_near(xs, xi, t0, ts)
+        _evaluate(xs, ci, wi, gi, ri, ki, k3, aux, ts)
         for j in range(14):
             xs[j] = xi[j] + h * k3[j]
-        _evaluate(xs, ci, wi, gi, ri, ki, k4, aux)
+        _attitude_near(xs, xi, t0, ts)
+        _evaluate(xs, ci, wi, gi, ri, ki, k4, aux, ts)
         xn = x_next[i]
         for j in range(14):
             xn[j] = xi[j] + sixth * (d1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
@@ -366,6 +422,14 @@ class RcamKernel:
         self.K = pack(constants, n_runs)
         self._zeros3 = np.zeros((n_runs, 3))
         self._memo = None
+        self.select(None)
+
+    def select(self, ports) -> None:
+        """Compute only the output ports in ``ports`` (names of :data:`_STATE_PORTS` and :data:`AIR_DATA_ROWS`;
+        others are ignored), or all of them for None."""
+        names = _STATE_PORTS + AIR_DATA_ROWS
+        self._rows = np.array([ports is None or name in ports for name in names])
+        self._names = [(j, name) for j, name in enumerate(names) if self._rows[j]]
 
     def _inputs(self, u):
         n = self.n
@@ -387,25 +451,25 @@ class RcamKernel:
         controls, (wind, gust, rates) = self._inputs(u)
         out = np.empty((25, self.n))
         k1 = np.empty((self.n, 14))
-        outputs(xc, controls, wind, gust, rates, self.K, out, k1)
+        trig = np.empty((self.n, 6))
+        outputs(xc, controls, wind, gust, rates, self.K, self._rows, out, k1, trig)
         # keep the inputs alive with the key, so their ids cannot be reused by other arrays meanwhile
-        self._memo = (self._key(t, x, u), k1, tuple(u.values()), x)
-        names = _STATE_PORTS + AIR_DATA_ROWS
-        return {name: out[j] for j, name in enumerate(names)}
+        self._memo = (self._key(t, x, u), k1, trig, tuple(u.values()), x)
+        return {name: out[j] for j, name in self._names}
 
     def derivative(self, x, u) -> np.ndarray:
         xc = np.ascontiguousarray(x, dtype=float)
         controls, (wind, gust, rates) = self._inputs(u)
         xdot = np.empty((self.n, 14))
-        evaluate(xc, controls, wind, gust, rates, self.K, xdot, np.empty((self.n, 10)))
+        evaluate(xc, controls, wind, gust, rates, self.K, xdot, np.empty((self.n, 11)))
         return xdot
 
     def rk4_step(self, t, h, x, u) -> np.ndarray:
         memo, self._memo = self._memo, None
         have = memo is not None and memo[0] == self._key(t, x, u)
-        k1 = memo[1] if have else np.empty((self.n, 14))
+        k1, trig = (memo[1], memo[2]) if have else (np.empty((self.n, 14)), np.empty((self.n, 6)))
         xc = np.ascontiguousarray(x, dtype=float)
         controls, (wind, gust, rates) = self._inputs(u)
         x_next = np.empty((self.n, 14))
-        rk4_step(xc, controls, wind, gust, rates, self.K, float(h), k1, have, x_next)
+        rk4_step(xc, controls, wind, gust, rates, self.K, float(h), k1, trig, have, x_next)
         return x_next
