@@ -45,6 +45,7 @@ from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np
 
+from .. import kernels
 from ..db.units import UNITS
 from ..errors import AssemblyError, FesError, Location, Problem
 from ..graph.block import Block, BlockContext, Params, RunStreams, register_block
@@ -350,18 +351,21 @@ class DesignFailure:
         return f"run {self.run_index}, t = {self.time:g} s: {self.message}"
 
 
+_F8, _BOOL = np.dtype(np.float64), np.dtype(np.bool_)
+
 #: failure kinds: the design raised, returned the wrong structure/shape/dtype, alarms not 0/1, NaN or Inf,
 #: did not answer in time or its worker process died
 FAILURE_KINDS = ("exception", "shape", "dtype", "alarm_value", "nonfinite", "timeout", "crashed")
 
 
-def check_outputs(out, n_runs: int, n_res: int, n_alarm: int, n_est: int):
+def check_outputs(out, n_runs: int, n_res: int, n_alarm: int, n_est: int, kernel=None):
     """Validate what ``step`` returned.
 
     Returns ``(residuals, alarms, estimates, bad_rows, problem)``: float64 arrays of the declared shapes, a
     per-run mask of rows with a non-finite value or an alarm that is not 0/1, and ``(kind, message)`` for the
     first problem found (``None`` when there is none). A structural problem (wrong count, shape or dtype) makes
-    the arrays ``None``.
+    the arrays ``None``. ``kernel`` (:func:`fes.kernels.fdd.check_rows`) copies and checks float64 residuals
+    and estimates and float64 or bool alarms in one pass (the same arrays and mask).
     """
     want = 3 if n_est else 2
     if not isinstance(out, (tuple, list)) or len(out) != want:
@@ -380,15 +384,23 @@ def check_outputs(out, n_runs: int, n_res: int, n_alarm: int, n_est: int):
             a = a[:, None]
         if a.shape != (n_runs, k):
             return None, None, None, None, ("shape", f"{what} has shape {a.shape}, expected ({n_runs}, {k})")
-        arrays.append(a.astype(np.float64, copy=True))
+        arrays.append(a)
     if not n_est:
         arrays.append(np.zeros((n_runs, 0)))
-    res, alarms, est = arrays
-    finite = np.isfinite(res).all(axis=1) & np.isfinite(alarms).all(axis=1) & np.isfinite(est).all(axis=1)
-    binary = ((alarms == 0.0) | (alarms == 1.0)).all(axis=1)
-    bad = ~(finite & binary)
+    if kernel is not None and all(a.dtype is _F8 for a in arrays[::2]) and arrays[1].dtype in (_F8, _BOOL):
+        outs = [np.empty(a.shape) for a in arrays]
+        bad = np.empty(n_runs, dtype=bool)
+        if not kernel(*arrays, *outs, bad):
+            return (*outs, bad, None)
+        res, alarms, est = outs
+    else:
+        res, alarms, est = (a.astype(np.float64, copy=True) for a in arrays)
+        finite = np.isfinite(res).all(axis=1) & np.isfinite(alarms).all(axis=1) & np.isfinite(est).all(axis=1)
+        binary = ((alarms == 0.0) | (alarms == 1.0)).all(axis=1)
+        bad = ~(finite & binary)
     problem = None
     if bad.any():
+        finite = np.isfinite(res).all(axis=1) & np.isfinite(alarms).all(axis=1) & np.isfinite(est).all(axis=1)
         row = int(np.flatnonzero(bad)[0])
         if not finite[row]:
             for what, a, in (("residuals", res), ("alarms", alarms), ("estimates", est)):
@@ -483,6 +495,8 @@ class DesignBlock(Block):
             self.add_output("estimates", (len(self.estimate_names),), feedthrough=ft)
         self.add_output("failed", (), feedthrough=ft)
         self._reset_bookkeeping()
+        #: the compiled gathering of the inputs and checks of the outputs, where the kernels are in use
+        self._kernels = _fdd_kernels() if kernels.enabled() else None
 
     # -- construction hooks ---------------------------------------------------------------------------------
     @classmethod
@@ -584,8 +598,12 @@ class DesignBlock(Block):
         res = alarms = est = None
         if not self._dead:
             uu = np.empty((n, len(self._in_ports)))
-            for j, p in enumerate(self._in_ports):
-                uu[:, j] = u[p]
+            columns = tuple(u[p] for p in self._in_ports)
+            if self._kernels is not None and _plain_columns(columns, n):
+                self._kernels.gather_columns(columns, uu)
+            else:
+                for j, c in enumerate(columns):
+                    uu[:, j] = c
             t0 = _time.perf_counter()
             try:
                 raw = self.design.step(float(t), uu)
@@ -594,20 +612,20 @@ class DesignBlock(Block):
             else:
                 self.step_seconds += _time.perf_counter() - t0
                 self.step_count += 1
-                res, alarms, est, bad, problem = check_outputs(raw, n, n_res, n_alarm, n_est)
+                res, alarms, est, bad, problem = check_outputs(
+                    raw, n, n_res, n_alarm, n_est, None if self._kernels is None else self._kernels.check_rows)
                 if res is None:
                     self._fail_all(t, *problem)
                 elif bad.any():
                     self._fail_rows(t, bad, *problem)
         if res is None:
             res, alarms, est = np.zeros((n, n_res)), np.zeros((n, n_alarm)), np.zeros((n, n_est))
-        f = self.failed_mask
-        if f.any():
+        if self._any_failed:
+            f = self.failed_mask
             res[f] = np.nan
             est[f] = np.nan
             alarms[f] = 0.0
-        return self._as_outputs({"residuals": res, "alarms": alarms, "estimates": est,
-                                 "failed": f.astype(np.float64)})
+        return self._as_outputs({"residuals": res, "alarms": alarms, "estimates": est, "failed": self._failed})
 
     def _as_outputs(self, z) -> dict[str, np.ndarray]:
         out = {"residuals": z["residuals"], "alarms": z["alarms"], "failed": z["failed"]}
@@ -618,6 +636,9 @@ class DesignBlock(Block):
     def _reset_bookkeeping(self) -> None:
         self.failures: list[DesignFailure | None] = [None] * self.n_runs
         self.failed_mask = np.zeros(self.n_runs, dtype=bool)
+        # the ``failed`` output and whether any run failed, renewed (never written into) when a run fails
+        self._failed = np.zeros(self.n_runs)
+        self._any_failed = False
         self._dead = False
         self._last_t = None
         self._last_out = None
@@ -636,6 +657,8 @@ class DesignBlock(Block):
         for row in new:
             self.failures[row] = DesignFailure(self._run_index(int(row)), float(t), kind, message)
         self.failed_mask |= rows
+        self._failed = self.failed_mask.astype(np.float64)
+        self._any_failed = bool(self.failed_mask.any())
 
     def _fail_all(self, t: float, kind: str, message: str) -> None:
         self._fail_rows(t, np.ones(self.n_runs, dtype=bool), kind, message)
@@ -674,6 +697,22 @@ class DesignBlock(Block):
                  alarms=self.alarm_names, residuals=self.residual_names, estimates=self.estimate_names,
                  closed_loop=self.closed_loop, bus=self.bus.id)
         return d
+
+
+def _plain_columns(columns, n: int) -> bool:
+    """Whether every column is a writeable contiguous float64 array (n,): one type, which the compiled gathering
+    takes (others, a broadcast or a view, go through numpy)."""
+    for c in columns:
+        if type(c) is not np.ndarray or c.shape != (n,) or c.dtype is not _F8 or c.strides != (8,) \
+                or not c.flags.writeable:
+            return False
+    return True
+
+
+def _fdd_kernels():
+    from ..kernels import fdd
+
+    return fdd
 
 
 def _number(v) -> float:

@@ -20,12 +20,17 @@ The threshold is ``base + manoeuvre_gain x m + turbulence_gain x w`` (:mod:`.env
 
 So the filters stay sensitive in still air and silent in turbulence, where the faults they are built for
 (0.5 to 4 deg on a panel with a fifth of the roll power) are smaller than what the gusts do to the residual.
+
+Where the compiled kernels are in use (:func:`fes.kernels.enabled` at reset), a sample is one call of
+:func:`fes.kernels.fdd.global_filter_step` (servo models, activity, core and evaluation), with the
+coefficients of the numpy objects; otherwise the objects step themselves. The two agree to a few ulp.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ... import kernels
 from ..api import Design, Setting
 from .envelope import DeflectionEnvelope, TurbulenceLevel
 from .lateral import COMMANDS, FILTER_INPUTS, MEASUREMENTS, SERVOS
@@ -154,6 +159,17 @@ class GlobalFilter(Design):
     def evaluate(self, f: np.ndarray, activity: np.ndarray):  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def compiled_evaluation(self, n_runs: int):
+        """The evaluation as the compiled step computes it (:func:`fes.kernels.fdd.global_filter_step`), after
+        :meth:`start`: ``(rule, offset (n_runs,), gains (n_runs, 2), p1, p2 (n_runs, p))``; None (the base's
+        answer) keeps the whole step on the numpy objects."""
+        return None
+
+    def compiled_result(self, residuals: np.ndarray, alarms: np.ndarray, level: np.ndarray):
+        """What :meth:`step` returns from the compiled step's residuals, alarms and threshold (or spread)
+        ``level`` (n_runs,)."""
+        return residuals, alarms
+
     def reset(self, n_runs, settings, ctx):
         self._servo = ServoModel(n_runs, self.sample_time, **{k: settings[k] for k in SERVO_SETTINGS})
         self._activity = Activity(settings, self.sample_time)
@@ -161,13 +177,86 @@ class GlobalFilter(Design):
         self._core = self.core(settings)
         self._core.reset()
         self.start(n_runs, settings)
+        self._compiled = _CompiledStep.of(self, n_runs) if kernels.enabled() else None
 
     def step(self, t, u):
+        if self._compiled is not None:
+            return self._compiled.step(self, u)
         y, command = u[:, :_N_MEAS], u[:, _N_MEAS:]
         positions = self._servo.step(command)
         a = self._activity.step(command, y[:, _NY:_NY + 1])
         f = self._core.step(np.concatenate([y, positions], axis=1))
         return self.evaluate(f, a)
+
+
+def _owner(cls, name: str):
+    """The class of ``cls``'s MRO that defines ``name``."""
+    return next(c for c in cls.__mro__ if name in c.__dict__)
+
+
+class _CompiledStep:
+    """A global filter's state and coefficients for :func:`fes.kernels.fdd.global_filter_step`, one call a sample.
+
+    The coefficients are the numpy objects' (built by :meth:`GlobalFilter.reset` as always), so both paths
+    start from the same numbers; the states start at zero and the kernel's first call starts them from its
+    inputs, as the objects do.
+    """
+
+    @classmethod
+    def of(cls, gf: GlobalFilter, n_runs: int):
+        """The compiled step of ``gf`` just reset, or None where it steps on the numpy objects: a subclass that
+        gives no compiled evaluation, or replaces a part the kernel computes (step, evaluate, the core)."""
+        kind = type(gf)
+        if (not n_runs or _owner(kind, "step") is not GlobalFilter or type(gf._core) is not LinearCore
+                or _owner(kind, "evaluate") is not _owner(kind, "compiled_evaluation")):
+            return None
+        spec = gf.compiled_evaluation(n_runs)
+        return None if spec is None else cls(gf, n_runs, spec)
+
+    def __init__(self, gf: GlobalFilter, n: int, spec):
+        from ...kernels import fdd
+
+        self._kernel = fdd.global_filter_step
+        servo, man, turb, core = gf._servo, gf._activity.manoeuvre, gf._activity.turbulence, gf._core
+        rule, offset, gains_, p1, p2 = spec
+        k, line = servo.k, servo.line
+        p = core.C.shape[0]
+
+        def runs(a, dtype=float):
+            """(n, ...) per-run numbers as the kernel takes them: (rows, n), or (rows, 1) where the runs agree."""
+            t = np.ascontiguousarray(np.asarray(a, dtype=dtype).reshape(n, -1).T)
+            return np.ascontiguousarray(t[:, :1]) if np.all(t == t[:, :1]) else t
+
+        def columns(*arrays):  # per-run numbers (n, ...) side by side
+            return np.column_stack([np.asarray(a, dtype=float).reshape(n, -1) for a in arrays])
+
+        self.n_runs, self.width, self.rule = n, _N_MEAS + k, int(rule)
+        self.n_res = 2 * p if self.rule == fdd.CUSUM else p
+        self.servo = (runs(servo.alpha), runs(servo.max_step), runs(servo.pmin), runs(servo.pmax),
+                      runs(line.whole.reshape(n, k), np.int64), runs(line.frac.reshape(n, k)), bool(line._interp))
+        self.buf, self.rod = np.zeros((line.length, k, n)), np.zeros((k, n))
+        self.act_coef = runs(columns(man._keep, turb._hp, turb._lp, turb._rise, turb._fall, turb._floor))
+        self.trim = np.zeros((AILERONS.stop - AILERONS.start, n))
+        self.act_state = np.zeros((5, n))  # envelope, last signal, high-pass, band-pass, mean square
+        self.clock = np.zeros(2, dtype=np.int64)  # samples so far, the delay ring's newest row
+        self.CDAB = np.ascontiguousarray(core._CDAB, dtype=float)
+        self.x = np.zeros((core.A.shape[0], n))
+        self.eval_coef = runs(columns(offset, gains_, p1, p2))
+        self.c1 = np.full((p, n), -1.0 if self.rule == fdd.THRESHOLD_CONFIRM else 0.0)
+        self.c2 = np.zeros((p, n))
+
+    def step(self, gf: GlobalFilter, u):
+        u = np.ascontiguousarray(u, dtype=float)
+        if u.shape != (self.n_runs, self.width):  # the kernel does not check its indices
+            raise ValueError(f"{gf.name}: inputs of shape {u.shape}, expected ({self.n_runs}, {self.width})")
+        n = self.n_runs
+        res = np.empty((n, self.n_res))
+        alarm = np.empty((n, self.c1.shape[0]), dtype=bool)
+        level = np.empty(n)
+        self._kernel(u, _N_MEAS, _NY, AILERONS.start, AILERONS.stop, *self.servo, self.buf, self.rod,
+                     self.act_coef, self.trim, self.act_state, self.clock, self.CDAB, self.x,
+                     self.rule, self.eval_coef, self.c1, self.c2, res, alarm, level)
+        return gf.compiled_result(res, alarm, level)
 
 
 def gains(settings, n_runs: int) -> np.ndarray:

@@ -382,3 +382,12 @@ class HinfGlobal(GlobalFilter):
     def evaluate(self, f, activity):
         self.threshold = self._base + np.sum(self._gains * activity, axis=1, keepdims=True)
         return f, self._rule.step(f, self.threshold)
+
+    def compiled_evaluation(self, n_runs):
+        from ...kernels.fdd import THRESHOLD_CONFIRM
+
+        return THRESHOLD_CONFIRM, self._base[:, 0], self._gains, self._rule._need, np.zeros_like(self._rule._need)
+
+    def compiled_result(self, residuals, alarms, level):
+        self.threshold = level[:, None]
+        return residuals, alarms

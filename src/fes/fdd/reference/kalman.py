@@ -170,3 +170,9 @@ class KalmanCusum(GlobalFilter):
         alarm = self._cusum.step(f / spread)
         return np.concatenate([f, self._cusum.statistic], axis=1), alarm
 
+    def compiled_evaluation(self, n_runs):
+        from ...kernels.fdd import CUSUM
+
+        if self._cusum.one_sided or self._cusum.reset_on_alarm:  # pragma: no cover - not this design's CUSUM
+            return None
+        return CUSUM, self._floor[:, 0], self._gains, self._cusum._drift, self._cusum._h
