@@ -55,6 +55,8 @@ _TABLE_SIGMA_FT_S = {
     "severe": np.array([15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9]),
 }
 ALTITUDE_FLOOR_FT = 10.0
+#: steps per block of the turbulence's white noise where the draws are compiled
+_NOISE_BLOCK_COMPILED = 32
 _SQRT3 = np.sqrt(3.0)
 
 
@@ -279,12 +281,14 @@ class WindBlock(Block):
         self._wind = np.broadcast_to(self._wind, (n, 3)).copy()
         # a nominal run (ctx.noise False) has no turbulence; the steady wind and the discrete gust stay
         self._turbulent = self.intensity != "none" and getattr(ctx, "noise", True)
-        self._noise = NoiseBuffer(ctx.streams("turbulence"), (4,)) if self._turbulent else None
+        self._noise = self._white_noise() if self._turbulent else None
         self._gust_amplitude = self._vector("gust_amplitude", 0.0)
         self._gust_length = self._vector("gust_length", 1.0)
         self._gust_start = self._scalar("gust_start", np.inf)
         # a discrete gust in some run (an onset and a non-zero amplitude); else the gust term is 0 throughout
         self._gust_ever = bool(np.any(np.isfinite(self._gust_start)[:, None] & (self._gust_amplitude != 0)))
+        # no onset in any run: the distance flown since the onset stays 0 (the state's zeros serve, unchanged)
+        self._no_onset = bool(np.all(self._gust_start == np.inf))
         self._wingspan = self._scalar("wingspan", 44.8)
         from .. import kernels
 
@@ -293,6 +297,15 @@ class WindBlock(Block):
         if kernels.enabled() and self._turbulent:
             self._kernel = (np.ascontiguousarray(compact(self._wingspan)), float(W20[self.intensity]),
                             np.ascontiguousarray(_TABLE_SIGMA_FT_S[self.intensity], dtype=float))
+
+    def _white_noise(self) -> NoiseBuffer:
+        """The turbulence's white noise from the start of its streams."""
+        from .. import kernels
+
+        # the same numbers in blocks of any length; the compiled draws take a short block, which stays in
+        # cache until the steps read it (512 steps of 4 numbers per run would be 16 MB per 512 runs)
+        steps = _NOISE_BLOCK_COMPILED if kernels.enabled() else 512
+        return NoiseBuffer(self.ctx.streams("turbulence"), (4,), block_steps=steps)
 
     def _scalar(self, name, default):
         if name not in self.params:
@@ -314,7 +327,7 @@ class WindBlock(Block):
         if self._turbulent:
             # every simulation of the block starts its white noise from the beginning (a graph run twice
             # flies the same turbulence)
-            self._noise = NoiseBuffer(self.ctx.streams("turbulence"), (4,))
+            self._noise = self._white_noise()
             normal = self.ctx.streams("turbulence_start").standard_normal((6,))
             s = dryden_stationary(normal.reshape(n, 6))
             # the first output needs the scales at the start: from the operating point of the inputs where
@@ -342,7 +355,10 @@ class WindBlock(Block):
         alt = np.broadcast_to(np.asarray(u["altitude"], dtype=float), (self.n_runs,))
         start = self._gust_start
         # distance flown since the gust onset, at the end of this step
-        dist = np.where(t + dt > start, z["gust_distance"] + tas * np.clip(t + dt - start, 0.0, dt), 0.0)
+        if self._kernel is not None and self._no_onset:
+            dist = z["gust_distance"]  # zeros from the start: where(t + dt > inf, ..., 0) is 0
+        else:
+            dist = np.where(t + dt > start, z["gust_distance"] + tas * np.clip(t + dt - start, 0.0, dt), 0.0)
         new = {"gust_distance": dist, "gust": z["gust"], "gust_rates": z["gust_rates"]}
         if self._kernel is not None:
             from ..kernels.wind import dryden_step as step

@@ -483,20 +483,46 @@ class Engine:
 class _Recorder:
     """The logged signals: float32 arrays (n_runs, T, *shape), filled a block of samples at a time.
 
-    Each sample is first written time-major into a small staging buffer (a contiguous row per signal), and
-    a full block is then copied into the run-major logs in one pass, tile by tile: writing one column of a
-    run-major array per sample would touch a cache line (and, on first use, a page) per run and signal.
+    Each sample is first written time-major into a small staging buffer, and a full block is then copied into
+    the run-major logs in one pass, run by run: writing one column of a run-major array per sample would
+    touch a cache line (and, on first use, a page) per run and signal.
+
+    The staging buffer is one float32 array (BLOCK, width): a sample's row holds every signal's values side
+    by side (signal after signal, each run-major), so a sample is staged by one ``np.concatenate`` into
+    the row (numpy's cast to float32, as an assignment does). The row length is padded to an odd number of
+    cache lines: the block copy reads a column of rows (one run's samples) and, with a row stride a multiple
+    of 4 KiB, all of those lines would fall in one set of the L1 cache and evict each other.
     """
 
     BLOCK = 32
+    _LINE = 16  # float32 per 64-byte cache line
 
     def __init__(self, shapes: Mapping[str, tuple[int, ...]], n_runs: int, n_log: int):
         from .. import kernels
 
         self.logs = {name: np.empty((n_runs, n_log, *shape), dtype=np.float32) for name, shape in shapes.items()}
-        self._keys = [(name, split_signal(name)) for name in shapes]
+        self._keys = [split_signal(name) for name in shapes]
         b = min(self.BLOCK, max(n_log, 1))
-        self._stage = {name: np.empty((b, n_runs, *shape), dtype=np.float32) for name, shape in shapes.items()}
+        sizes = [n_runs * int(np.prod(shape, dtype=int)) for shape in shapes.values()]
+        self._width = int(sum(sizes))
+        lines = -(-self._width // self._LINE)
+        lines += 1 - lines % 2  # odd: consecutive rows start in different cache sets
+        self._rows = np.empty((b, lines * self._LINE), dtype=np.float32)
+        #: per signal: its staging columns as (B, n_runs, *shape); and for the block copy, the columns as
+        #: (B, n_runs, size), the log as (n_runs, T, size), and both as shaped
+        self._stage = {}
+        self._copies = []
+        start = 0
+        for (name, shape), size in zip(shapes.items(), sizes):
+            cols = self._rows[:, start:start + size]
+            start += size
+            self._stage[name] = cols.reshape(b, n_runs, *shape)
+            log = self.logs[name]
+            self._copies.append((cols.reshape(b, n_runs, -1), log.reshape(n_runs, n_log, -1), self._stage[name], log))
+        #: signals whose values are not (n_runs,) arrays: staged flattened (a view, or a copy if strided)
+        self._flat = [len(shape) > 0 for shape in shapes.values()]
+        self._any_flat = any(self._flat)
+        self._shapes = [(n_runs, *shape) for shape in shapes.values()]
         self._block = b
         self._j0 = 0
         self._fill = 0
@@ -510,20 +536,27 @@ class _Recorder:
         if self._fill == self._block:
             self._flush()
         i = self._fill
-        for name, key in self._keys:
-            self._stage[name][i] = sig[key]
+        if not self._keys:
+            self._fill = i + 1
+            return
+        values = [sig[key] for key in self._keys]
+        if all(v.shape == shape for v, shape in zip(values, self._shapes)):
+            if self._any_flat:
+                values = [v.reshape(-1) if flat else v for v, flat in zip(values, self._flat)]
+            np.concatenate(values, out=self._rows[i, : self._width], casting="unsafe")
+        else:  # a value of another shape (broadcast to the port's): one signal at a time
+            for stage, v in zip(self._stage.values(), values):
+                stage[i] = v
         self._fill = i + 1
 
     def _flush(self) -> None:
         n = self._fill
         j0 = self._j0
-        for name, log in self.logs.items():
-            stage = self._stage[name]
+        for stage, log, shaped, full in self._copies:
             if self._copy is not None:
-                runs = log.shape[0]
-                self._copy(stage.reshape(stage.shape[0], runs, -1), n, log.reshape(runs, log.shape[1], -1), j0)
+                self._copy(stage, n, log, j0)
             else:
-                log[:, j0:j0 + n] = np.swapaxes(stage[:n], 0, 1)
+                full[:, j0:j0 + n] = np.swapaxes(shaped[:n], 0, 1)
         self._j0 = j0 + n
         self._fill = 0
 

@@ -4,15 +4,20 @@ A run's random stream is ``Generator(PCG64(SeedSequence(seed, spawn_key=(run, st
 (:class:`fes.graph.block.RunStreams`). numpy draws each run's numbers in a call of its own (some 15 ns a
 normal here, plus the call); :func:`normals` draws the very same numbers, in the same order per run, for
 all runs of a batch in one loop with the runs innermost (their generators are independent, so the processor
-overlaps them): about 5 ns a normal.
+overlaps them): about 4 ns a normal, 2 ns a uniform.
 
 - PCG64 (numpy's ``pcg64.h``): a 128-bit LCG ``s = s a + c`` with XSL-RR output, kept here as four uint64
-  words per run (state high and low, increment high and low), the 64 x 64 -> 128 bit product by 32-bit
-  halves;
+  words per run (state high and low, increment high and low); the high word of the 64 x 64 -> 128 bit
+  product is one machine multiply (:func:`_umulh`, LLVM's 128-bit integers);
 - ``next_double`` = ``(next_uint64 >> 11) / 2^53``;
 - the standard normal is numpy's ziggurat (``random_standard_normal`` in numpy's ``distributions.c``), with
   its tables (:mod:`.ziggurat_tables`, from ``tools/ziggurat_tables.py``): one 64-bit draw per normal in
-  99 % of cases, the wedges and the tail as numpy does them.
+  99 % of cases, the wedges and the tail as numpy does them. The sign is applied as a product by +-1 (exact,
+  signed zeros included) rather than a branch the processor would mispredict half the time, and the
+  integers (under 2^53) are converted to double as int64, one instruction.
+
+The helpers take the state array and a row index, never a row view: a view per draw would cost a reference
+count update (a call) per number.
 
 :func:`check` compares the two on a few thousand numbers of several streams; :class:`RunStreams` uses this
 path only where the check passes (so a numpy release with other tables falls back to numpy, not to other
@@ -22,81 +27,86 @@ numbers).
 from __future__ import annotations
 
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 from . import jit
 from . import ziggurat_tables as _z
 
 _MUL_HI = np.uint64(2549297995355413924)  # PCG64's 128-bit multiplier, high and low words
 _MUL_LO = np.uint64(4865540595714422341)
-_M32 = np.uint64(0xFFFFFFFF)
 _M52 = np.uint64(0x000FFFFFFFFFFFFF)
 _KI = np.array(_z.KI, dtype=np.uint64)
 _WI = np.array(_z.WI, dtype=np.float64)
 _FI = np.array(_z.FI, dtype=np.float64)
 _R = float(_z.R)
 _INV_R = float(_z.INV_R)
-_U32 = np.uint64(32)
+
+
+@intrinsic
+def _umulh(typingctx, a, b):
+    """The high 64 bits of the 128-bit product of two uint64 (one ``mul`` on x86-64)."""
+    sig = types.uint64(types.uint64, types.uint64)
+
+    def codegen(context, builder, signature, args):
+        wide = ir.IntType(128)
+        p = builder.mul(builder.zext(args[0], wide), builder.zext(args[1], wide))
+        return builder.trunc(builder.lshr(p, ir.Constant(wide, 64)), ir.IntType(64))
+
+    return sig, codegen
 
 
 @jit(inline=True)
-def _mulhi(a, b):
-    """The high 64 bits of the 128-bit product of two uint64."""
-    a0 = a & _M32
-    a1 = a >> _U32
-    b0 = b & _M32
-    b1 = b >> _U32
-    p00 = a0 * b0
-    p01 = a0 * b1
-    p10 = a1 * b0
-    mid = (p00 >> _U32) + (p01 & _M32) + (p10 & _M32)
-    return a1 * b1 + (p01 >> _U32) + (p10 >> _U32) + (mid >> _U32)
-
-
-@jit(inline=True)
-def _next64(s):
-    """Advance PCG64 state ``s`` (uint64[4]: state hi, lo, increment hi, lo) and return its next output."""
-    hi = s[0]
-    lo = s[1]
+def _next64(s, i):
+    """Advance PCG64 state ``s[i]`` (``s`` uint64 (runs, 4): state hi, lo, increment hi, lo) and return its
+    next output."""
+    hi = s[i, 0]
+    lo = s[i, 1]
     mlo = lo * _MUL_LO
-    mhi = hi * _MUL_LO + lo * _MUL_HI + _mulhi(lo, _MUL_LO)
-    nlo = mlo + s[3]
-    nhi = mhi + s[2] + (np.uint64(1) if nlo < mlo else np.uint64(0))
-    s[0] = nhi
-    s[1] = nlo
+    mhi = hi * _MUL_LO + lo * _MUL_HI + _umulh(lo, _MUL_LO)
+    nlo = mlo + s[i, 3]
+    nhi = mhi + s[i, 2] + (np.uint64(1) if nlo < mlo else np.uint64(0))
+    s[i, 0] = nhi
+    s[i, 1] = nlo
     rot = nhi >> np.uint64(58)
     v = nhi ^ nlo
     return (v >> rot) | (v << ((np.uint64(64) - rot) & np.uint64(63)))
 
 
 @jit(inline=True)
-def _next_double(s):
-    return float(_next64(s) >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+def _next_double(s, i):
+    return float(np.int64(_next64(s, i) >> np.uint64(11))) * (1.0 / 9007199254740992.0)
 
 
 @jit(inline=True)
-def _normal(s):
-    """numpy's ``random_standard_normal`` on PCG64 state ``s``."""
-    while True:
-        r = _next64(s)
-        idx = np.int64(r & np.uint64(0xFF))
-        r = r >> np.uint64(8)
-        sign = r & np.uint64(1)
-        rabs = (r >> np.uint64(1)) & _M52
-        x = float(rabs) * _WI[idx]
-        if sign:
-            x = -x
-        if rabs < _KI[idx]:
-            return x
+def _first_try(r):
+    """numpy's ziggurat on one 64-bit draw ``r``: the layer, the 52 bits, the signed candidate and whether it
+    lies in the layer's rectangle (accepted at once)."""
+    idx = np.int64(r & np.uint64(0xFF))
+    r = r >> np.uint64(8)
+    rabs = (r >> np.uint64(1)) & _M52
+    x = float(np.int64(rabs)) * _WI[idx] * (1.0 - 2.0 * float(np.int64(r & np.uint64(1))))
+    return idx, rabs, x, rabs < _KI[idx]
+
+
+@jit(inline=True)
+def _normal(s, i):
+    """numpy's ``random_standard_normal`` on PCG64 state ``s[i]``."""
+    idx, rabs, x, accept = _first_try(_next64(s, i))
+    while not accept:
         if idx == 0:
             while True:
-                xx = -_INV_R * np.log1p(-_next_double(s))
-                yy = -np.log1p(-_next_double(s))
+                xx = -_INV_R * np.log1p(-_next_double(s, i))
+                yy = -np.log1p(-_next_double(s, i))
                 if yy + yy > xx * xx:
                     if (rabs >> np.uint64(8)) & np.uint64(1):
                         return -(_R + xx)
                     return _R + xx
-        elif (_FI[idx - 1] - _FI[idx]) * _next_double(s) + _FI[idx] < np.exp(-0.5 * x * x):
+        elif (_FI[idx - 1] - _FI[idx]) * _next_double(s, i) + _FI[idx] < np.exp(-0.5 * x * x):
             return x
+        idx, rabs, x, accept = _first_try(_next64(s, i))
+    return x
 
 
 @jit
@@ -107,7 +117,7 @@ def normals(states, out):
     for j in range(steps):
         for c in range(k):
             for r in range(runs):
-                out[j, r, c] = _normal(states[r])
+                out[j, r, c] = _normal(states, r)
 
 
 @jit
@@ -117,7 +127,21 @@ def uniforms(states, out):
     for j in range(steps):
         for c in range(k):
             for r in range(runs):
-                out[j, r, c] = _next_double(states[r])
+                out[j, r, c] = _next_double(states, r)
+
+
+@jit
+def normals_rows(states, rows, out):
+    """Standard normals of several streams into the rows of ``out`` (steps, M, runs): stream ``s`` (states
+    ``states[s]``, (S, runs, 4)) fills ``out[:, rows[s], :]``, each run its next ``steps`` numbers in order
+    (a bank of blocks' noise written in place, no copy per stream)."""
+    steps, _, runs = out.shape
+    for j in range(steps):
+        for q in range(states.shape[0]):
+            st = states[q]
+            m = rows[q]
+            for r in range(runs):
+                out[j, m, r] = _normal(st, r)
 
 
 _MASK64 = (1 << 64) - 1

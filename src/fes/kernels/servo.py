@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from . import jit
 
 
@@ -27,75 +29,125 @@ def sensor_hits(value, scale, bias, a, filtered, whole, frac, interp, length, no
                 primed, filt, buf, y, filt_next, buf_next):
     """One hit of ``M`` healthy sensors (see :meth:`fes.systems.sensor.Sensor._hit`): the readings ``y``
     (M, n), the filter states and the delay buffers (M, n, L) after the hit. Member ``m`` uses the first
-    ``length[m]`` samples of its buffer."""
+    ``length[m]`` samples of its buffer (``buf_next`` is not written for a member without a delay line)."""
     members, n = value.shape
+    shared = (scale.shape[1] == 1 and bias.shape[1] == 1 and a.shape[1] == 1 and noise.shape[1] == 1
+              and quantum.shape[1] == 1)
     for m in range(members):
-        length_m = length[m]
-        interp_m = interp[m]
-        noise_m = noise_on[m]
+        if length[m] > 0 or not shared:
+            _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, length, noise, white, noise_on,
+                           quantum, primed, filt, buf, y, filt_next, buf_next)
+            continue
+        # no delay line and the same figures in every run: the member's figures read once, a plain loop over
+        # the runs (the arithmetic of _sensor_member, term by term)
+        s_m, b_m, a_m, q_m, w_m = scale[m, 0], bias[m, 0], a[m, 0], quantum[m, 0], noise[m, 0]
+        c_m = 1.0 - a_m
+        noisy = noise_on[m]
         for i in range(n):
-            mv = _at(scale, m, i) * value[m, i] + _at(bias, m, i)
-            p = primed[m, i]
-            fi = filt[m, i] if p else mv
-            f = fi if filtered[m, i] else mv
-            if length_m == 0:
-                yi = f
-            else:
-                wi = whole[m, i]
-                nx = min(wi + 1, length_m)
-                yi = f if wi == 0 else (buf[m, i, wi - 1] if p else f)
-                if interp_m:
-                    hn = f if nx == 0 else (buf[m, i, nx - 1] if p else f)
-                    yi = yi + frac[m, i] * (hn - yi)
-                # the buffer after the hit: this hit's value in front, the oldest dropped
-                for j in range(length_m - 1, 0, -1):
-                    buf_next[m, i, j] = buf[m, i, j - 1] if p else f
-                buf_next[m, i, 0] = f
-            if noise_m:
-                yi = yi + _at(noise, m, i) * white[m, i]
-            qi = _at(quantum, m, i)
-            if qi > 0:
-                yi = qi * math.floor(yi / qi + 0.5)
+            mv = s_m * value[m, i] + b_m
+            fi = filt[m, i] if primed[m, i] else mv
+            yi = fi if filtered[m, i] else mv
+            if noisy:
+                yi = yi + w_m * white[m, i]
+            if q_m > 0:
+                yi = q_m * math.floor(yi / q_m + 0.5)
             y[m, i] = yi
-            ai = _at(a, m, i)
-            filt_next[m, i] = ai * fi + (1.0 - ai) * mv
+            filt_next[m, i] = a_m * fi + c_m * mv
+
+
+@jit(inline=True)
+def _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, length, noise, white, noise_on, quantum,
+                   primed, filt, buf, y, filt_next, buf_next):
+    """:func:`sensor_hits` for member ``m`` in general: figures per run, a delay line."""
+    n = value.shape[1]
+    length_m = length[m]
+    interp_m = interp[m]
+    noise_m = noise_on[m]
+    for i in range(n):
+        mv = _at(scale, m, i) * value[m, i] + _at(bias, m, i)
+        p = primed[m, i]
+        fi = filt[m, i] if p else mv
+        f = fi if filtered[m, i] else mv
+        if length_m == 0:
+            yi = f
+        else:
+            wi = whole[m, i]
+            nx = min(wi + 1, length_m)
+            yi = f if wi == 0 else (buf[m, i, wi - 1] if p else f)
+            if interp_m:
+                hn = f if nx == 0 else (buf[m, i, nx - 1] if p else f)
+                yi = yi + frac[m, i] * (hn - yi)
+            # the buffer after the hit: this hit's value in front, the oldest dropped
+            for j in range(length_m - 1, 0, -1):
+                buf_next[m, i, j] = buf[m, i, j - 1] if p else f
+            buf_next[m, i, 0] = f
+        if noise_m:
+            yi = yi + _at(noise, m, i) * white[m, i]
+        qi = _at(quantum, m, i)
+        if qi > 0:
+            yi = qi * math.floor(yi / qi + 0.5)
+        y[m, i] = yi
+        ai = _at(a, m, i)
+        filt_next[m, i] = ai * fi + (1.0 - ai) * mv
+
+
+@jit(inline=True)
+def _back(front, j, slots):
+    """The ring slot ``j`` steps before slot ``front`` (0 <= j < slots; no integer division)."""
+    q = front - j
+    return q + slots if q < 0 else q
 
 
 @jit
-def servo_steps(command_in, buf, rod, white, noise_on, rod_noise, current_gain, current_max, closed_step,
+def servo_steps(command_in, ring, k, rod, white, noise_on, rod_noise, current_gain, current_max, closed_step,
                 valve_gain, max_step, pmin, pmax, whole, frac, interp, length, h,
-                current, sensed, rod_next, rate_next, buf_next):
-    """One major step of ``M`` healthy servo loops (see :meth:`fes.systems.actuator.ServoActuator._step`): the
-    current, the rod sensor reading, the rod position and rate after the step and the command delay buffers,
-    all (M, n) (buffers (M, n, L), member ``m`` using ``length[m]`` samples)."""
+                current, sensed, rod_next, rate_next):
+    """Major step ``k`` of ``M`` healthy servo loops (see :meth:`fes.systems.actuator.ServoActuator._step`):
+    the current, the rod sensor reading, the rod position and rate after the step, all (M, n); the
+    parameters are (M, n) here (one value per run, broadcast by the caller).
+
+    The command delay line is a ring ``ring`` (M, R, n), R > ``length[m]``: the command of step ``q`` sits in
+    slot ``q % R``, so the samples before step ``k`` are in place and the step only writes its own command,
+    into slot ``k % R``, the one its reading does not use (no buffer is shifted or copied). Three loops over
+    the runs per member: the delayed command (a gather from the ring), the loop arithmetic (contiguous
+    arrays, no branch but the loop's: it vectorises), the ring's new slot.
+    """
     members, n = rod.shape
+    slots = ring.shape[1]
+    front = k % slots
+    cmd = np.empty(n)
     for m in range(members):
         length_m = length[m]
-        interp_m = interp[m]
-        noise_m = noise_on[m]
-        for i in range(n):
-            u = command_in[m, i]
-            if length_m == 0:
-                cmd = u
-            else:
+        if length_m == 0:
+            for i in range(n):
+                cmd[i] = command_in[m, i]
+        else:
+            interp_m = interp[m]
+            for i in range(n):
+                u = command_in[m, i]
                 wi = whole[m, i]
-                cmd = u if wi == 0 else buf[m, i, wi - 1]
+                c = u if wi == 0 else ring[m, _back(front, wi, slots), i]
                 if interp_m:
                     nx = min(wi + 1, length_m)
-                    hn = u if nx == 0 else buf[m, i, nx - 1]
-                    cmd = cmd + frac[m, i] * (hn - cmd)
-                for j in range(length_m - 1, 0, -1):
-                    buf_next[m, i, j] = buf[m, i, j - 1]
-                buf_next[m, i, 0] = u
+                    hn = u if nx == 0 else ring[m, _back(front, nx, slots), i]
+                    c = c + frac[m, i] * (hn - c)
+                cmd[i] = c
+        if noise_on[m]:
+            for i in range(n):
+                sensed[m, i] = rod[m, i] + rod_noise[m, i] * white[m, i]
+        else:
+            for i in range(n):
+                sensed[m, i] = rod[m, i]
+        for i in range(n):
             r = rod[m, i]
-            reading = r + _at(rod_noise, m, i) * white[m, i] if noise_m else r
-            sensed[m, i] = reading
-            demand = _at(current_gain, m, i) * (cmd - reading)
-            imax = _at(current_max, m, i)
+            demand = current_gain[m, i] * (cmd[i] - sensed[m, i])
+            imax = current_max[m, i]
             current[m, i] = min(max(demand, -imax), imax)
-            ms = _at(max_step, m, i)
-            travel = _at(closed_step, m, i) * _at(valve_gain, m, i) * demand
+            ms = max_step[m, i]
+            travel = closed_step[m, i] * valve_gain[m, i] * demand
             travel = min(max(travel, -ms), ms)
-            rn = min(max(r + travel, _at(pmin, m, i)), _at(pmax, m, i))
+            rn = min(max(r + travel, pmin[m, i]), pmax[m, i])
             rod_next[m, i] = rn
             rate_next[m, i] = (rn - r) / h
+        for i in range(n):
+            ring[m, front, i] = command_in[m, i]

@@ -208,13 +208,15 @@ class ServoActuator(Block):
         n = self.n_runs
         k = int(z["k"][0]) if n else 0
         white = self._white("rod_noise", k) if self._noise_on else self._no_white
-        current, sensed, rod_next, rate_next, buf_next = self._k.step(u["command"][None], z["buffer"][None],
-                                                                      z["rod"][None], white[None])
+        buf = z["buffer"]
+        # the delay buffer (newest first) as the kernel's ring at step 0: sample j back in slot R - j
+        ring = self._k.ring([z])
+        current, sensed, rod_next, rate_next = self._k.step(u["command"][None], ring, 0, z["rod"][None], white[None])
         surface = z["surface"]  # healthy: effectiveness 1 and the surface on the rod (state arrays are never
         outputs = {"position": surface, "surface": surface, "rod": z["rod"],  # written in place)
                    "rod_sensed": sensed[0], "current": current[0]}
         z_next = {"k": z["k"] + 1, "rod": rod_next[0], "surface": rod_next[0], "surface_rate": rate_next[0],
-                  "buffer": buf_next[0], "held": sensed[0]}
+                  "buffer": self.line.push(buf, u["command"]), "held": sensed[0]}
         return outputs, z_next
 
     def _step(self, t, z, u):
@@ -331,48 +333,73 @@ class ServoActuator(Block):
 
 
 class _ServoBank(MemberBank):
-    """The parameters of M healthy servo loops stacked for :func:`fes.kernels.servo.servo_steps`, and the call."""
+    """The parameters of M healthy servo loops stacked for :func:`fes.kernels.servo.servo_steps`, and the call.
+
+    The kernel keeps the command delay lines as a ring of past commands (M, R, n), ``R`` = the longest line
+    + 1: the command of major step ``q`` in slot ``q % R``. A fused group (:class:`FusedServos`) holds the
+    ring in its state: a step reads its delayed command from the slots of earlier steps and writes its own
+    into slot ``k % R``, the one the state at ``k`` does not read, so the next state shares the ring and
+    nothing is shifted or copied (the state at ``k`` reads as before; only older states lose their oldest
+    sample, and nothing reads them). A block alone keeps the numpy path's buffer (newest first) in its
+    state and lends it to the kernel as a ring at step 0.
+    """
 
     def __init__(self, members):
         super().__init__(members)
-        self.params = tuple(self.stack(a) for a in ("rod_noise", "current_gain", "current_max", "_closed_step",
-                                                    "valve_gain", "max_step", "_pmin", "_pmax"))
+        n = members[0].n_runs
+        # one value per run for every parameter (contiguous: the kernel's arithmetic loop vectorises)
+        self.params = tuple(np.ascontiguousarray(np.broadcast_to(self.stack(a), (len(members), n)))
+                            for a in ("rod_noise", "current_gain", "current_max", "_closed_step", "valve_gain",
+                                      "max_step", "_pmin", "_pmax"))  # fmt: skip
         self.h = float(members[0].sample_time)
+        self.slots = int(self.length.max()) + 1
         #: no run of any member reads the command of the same step (a delay of a step or more): then only the
-        #: front of the next delay buffer depends on the command
+        #: newest sample of the delay line depends on the command
         self.command_free = bool(np.all(self.whole >= 1))
+
+    def ring(self, states) -> np.ndarray:
+        """The members' delay buffers (newest first, from their states) as the ring (M, R, n) at step 0:
+        sample ``j`` back in slot ``R - j``; the other slots are written before they are read."""
+        out = np.zeros((len(states), self.slots, self.members[0].n_runs))
+        for m, z in enumerate(states):
+            buf = z["buffer"]
+            if buf.shape[1]:
+                out[m, self.slots - buf.shape[1]:] = buf[:, ::-1].T
+        return out
 
     def with_command(self, z_next, command, single: bool = False):
         """``z_next``, a step's next state computed with an earlier command array, with the step's final
-        ``command`` (M, n) at the front of its delay buffers; None where there is no such state. Exact where
-        :attr:`command_free` (nothing else of the step reads the command)."""
+        ``command`` (M, n) as the delay line's newest sample (written into a group's ring in place; a copy of
+        a block's buffer); None where there is no such state. Exact where :attr:`command_free` (nothing else
+        of the step reads the command)."""
         if z_next is None:
             return None
-        buf = z_next["buffer"].copy()
         if single:
+            buf = z_next["buffer"].copy()
             buf[:, 0] = command[0]
-        else:
-            buf[:, :, 0] = command
-        return dict(z_next, buffer=buf)
+            return dict(z_next, buffer=buf)
+        ring = z_next["ring"]
+        ring[:, (int(z_next["k"][0]) - 1) % ring.shape[1]] = command
+        return z_next
 
-    def step(self, command, buf, rod, white):
-        """(current, sensed, rod_next, rate_next) (M, n) and the next buffers (M, n, L) of one step."""
+    def step(self, command, ring, k, rod, white):
+        """(current, sensed, rod_next, rate_next) (M, n) of step ``k``; the command goes into ``ring``."""
         from ..kernels.servo import servo_steps
 
         shape = rod.shape
         current, sensed, rod_next, rate_next = (np.empty(shape) for _ in range(4))
-        buf_next = np.empty_like(buf)
-        servo_steps(np.ascontiguousarray(command, dtype=float), buf, rod, white, self.noise_on, *self.params,
+        servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on, *self.params,
                     self.whole, self.frac, self.interp, self.length, self.h,
-                    current, sensed, rod_next, rate_next, buf_next)  # fmt: skip
-        return current, sensed, rod_next, rate_next, buf_next
+                    current, sensed, rod_next, rate_next)  # fmt: skip
+        return current, sensed, rod_next, rate_next
 
 
 class FusedServos(FusedBlocks):
     """Healthy servo loops of one sample period computed as one compiled call over (members, runs).
 
     The same arithmetic as each actuator's own compiled step, with its own parameters, command delay and rod
-    sensor noise; the state holds the members' rods, rates and delay buffers (padded to the longest) stacked.
+    sensor noise; the state holds the members' rods and rates stacked, and their delay lines as one ring of
+    past commands (see :class:`_ServoBank`).
     """
 
     def __init__(self, members):
@@ -380,28 +407,29 @@ class FusedServos(FusedBlocks):
         self._bank = _ServoBank(self.members)
         self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "rod_noise", self.n_runs)
         self._memo = StepMemo()
+        self._command = np.empty((len(self.members), self.n_runs))
 
     def initial_discrete(self):
         zs = [b.initial_discrete() for b in self.members]
-        out = {"k": zs[0]["k"][:1].copy(), "buffer": self._bank.buffers(zs)}
+        out = {"k": zs[0]["k"][:1].copy(), "ring": self._bank.ring(zs)}  # the delay lines (see _ServoBank)
         out.update({key: np.stack([z[key] for z in zs]) for key in ("rod", "surface", "surface_rate", "held")})
         return out
 
     def _commands(self, z, u):
-        command = np.empty(z["rod"].shape)
+        command = self._command  # the members' commands stacked, a scratch array the kernel reads at once
         for m, inputs in enumerate(u):
             command[m] = inputs["command"]
         return command
 
     def _step(self, t, z, u):
         k = int(z["k"][0]) if self.n_runs else 0
-        command = self._commands(z, u)
-        current, sensed, rod_next, rate_next, buf_next = self._bank.step(command, z["buffer"], z["rod"], self._white(k))
+        ring = z["ring"]
+        current, sensed, rod_next, rate_next = self._bank.step(self._commands(z, u), ring, k, z["rod"], self._white(k))
         surface, rod = z["surface"], z["rod"]
         outputs = [{"position": surface[m], "surface": surface[m], "rod": rod[m], "rod_sensed": sensed[m],
                     "current": current[m]} for m in range(len(self.members))]  # fmt: skip
         z_next = {"k": z["k"] + 1, "rod": rod_next, "surface": rod_next, "surface_rate": rate_next,
-                  "buffer": buf_next, "held": sensed}
+                  "ring": ring, "held": sensed}
         return outputs, z_next
 
     def output(self, t, z, u):

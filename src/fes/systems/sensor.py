@@ -166,7 +166,16 @@ class WhiteSequence:
 class WhiteBank:
     """Sample ``k`` (M, n_runs) of M blocks' white sequences at once: row ``m`` is what
     ``WhiteSequence(ctxs[m], purpose)(k)`` gives, and zeros where ``ctxs[m]`` is None (a block without noise).
-    For a fused group (:class:`FusedSensors`), refilled for all members together."""
+    For a fused group (:class:`FusedSensors`), drawn for all members together.
+
+    Where the compiled draws are in use (:class:`fes.graph.block.RunStreams` with its generator states), the
+    members' states are stacked and each step's numbers are drawn straight into the rows of one (M, n_runs)
+    array by one call (:func:`fes.kernels.random.normals_rows`): no block of samples per member, no copy. That
+    array is the bank's own and is overwritten at the next step: a caller reads it at once (the group's
+    kernel does) and keeps no reference. Asking for the same ``k`` again gives the same numbers; an earlier
+    ``k`` (a restart) rewinds to the initial states. Elsewhere, blocks of samples from each member's
+    :class:`WhiteSequence`, copied into the rows.
+    """
 
     def __init__(self, ctxs, purpose: str, n_runs: int):
         self.seqs = [None if c is None else WhiteSequence(c, purpose) for c in ctxs]
@@ -174,8 +183,38 @@ class WhiteBank:
         self.chunk = _chunk()
         self._start = -self.chunk
         self._buf = None
+        self._rows = np.array([m for m, seq in enumerate(self.seqs) if seq is not None], dtype=np.int64)
+        self._compiled = None  # the stacked generator states, on first use; False where the draws are numpy's
+        self._k = -1  # the step whose numbers ``_now`` holds
+
+    def _setup(self) -> None:
+        states = []
+        for m in self._rows:
+            seq = self.seqs[m]
+            st = RunStreams(seq.ctx.seed, seq._runs, seq.name)._states
+            if st is None:  # numpy's own generators (the compiled draws failed their check)
+                self._compiled = False
+                return
+            states.append(st)
+        self._initial = np.stack(states) if states else np.zeros((0, self.n_runs, 4), dtype=np.uint64)
+        self._states = self._initial.copy()
+        self._now = np.zeros((1, len(self.seqs), self.n_runs))  # rows of blocks without noise stay 0
+        self._compiled = True
 
     def __call__(self, k: int) -> np.ndarray:
+        if self._compiled is None:
+            self._setup()
+        if self._compiled:
+            if k != self._k:
+                from ..kernels.random import normals_rows
+
+                if k < self._k:  # a restart: the streams from their start
+                    self._states[...] = self._initial
+                    self._k = -1
+                while self._k < k:
+                    normals_rows(self._states, self._rows, self._now)
+                    self._k += 1
+            return self._now[0]
         if k < self._start or k >= self._start + self.chunk:
             start = (k // self.chunk) * self.chunk
             buf = np.zeros((self.chunk, len(self.seqs), self.n_runs))
@@ -460,12 +499,16 @@ class _SensorBank(MemberBank):
         self.scale, self.bias, self.a = self.stack("scale_factor"), self.stack("bias"), self.stack("_a")
         self.noise, self.quantum = self.stack("noise"), self.stack("quantum")
         self.filtered = np.stack([np.broadcast_to(b._filtered, (n,)) for b in members])
+        self.delayed = bool(self.length.any())
 
     def hit(self, value, white, primed, filt, buf):
         """Readings (M, n) and the next filter states and buffers of one hit; arguments (M, n) and (M, n, L)."""
         from ..kernels.servo import sensor_hits
 
-        y, filt_next, buf_next = np.empty(value.shape), np.empty(value.shape), np.empty_like(buf)
+        y, filt_next = np.empty(value.shape), np.empty(value.shape)
+        # without a delay line in any member the buffers stay as they are (state arrays are never written in
+        # place, so the same array serves)
+        buf_next = np.empty_like(buf) if self.delayed else buf
         sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
                     self.whole, self.frac, self.interp, self.length, self.noise, white, self.noise_on, self.quantum,
                     primed, filt, buf, y, filt_next, buf_next)
@@ -486,7 +529,7 @@ class FusedSensors(FusedBlocks):
         self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "noise", self.n_runs)
         self._memo = StepMemo()
         self._ones = np.ones((len(self.members), self.n_runs), dtype=bool)
-        self._value = None
+        self._value = np.empty((len(self.members), self.n_runs))
 
     def initial_discrete(self):
         zs = [b.initial_discrete() for b in self.members]
@@ -496,7 +539,7 @@ class FusedSensors(FusedBlocks):
 
     def _hit(self, t, z, u):
         k = int(z["k"][0]) if self.n_runs else 0
-        value = np.empty((len(self.members), self.n_runs))
+        value = self._value  # the members' inputs stacked, a scratch array the kernel reads at once
         for m, inputs in enumerate(u):
             value[m] = inputs["value"]
         y, state = self._bank.hit(value, self._white(k), z["primed"], z["filter"], z["buffer"])
