@@ -103,3 +103,29 @@ def test_every_run_starts_at_its_plant_s_trim_and_stays_there_without_input(db, 
 def test_a_plant_index_outside_the_grid_is_refused_with_the_record(db):
     with pytest.raises(AssemblyError, match=r"lti_plants.*plant index 940 is outside the 940 plants"):
         assemble(db, "sc_pl_fault_free", 1, overrides={"lti_plants.plant": 940.0})
+
+
+def test_the_compiled_path_advances_the_plants_as_one_linear_subsystem(db):
+    """On the compiled path the plants are a linear subsystem (RK4's map in one call, not four derivative
+    calls a step); the pseudo-linear closed loop with its design flies the same runs as on the numpy path."""
+    from fes import kernels
+
+    names = ["lti_plants.state", "lti_plants.ny", "lti_plants.cas", "act_ail_li.position", "hinf_global_pl.residuals"]
+    res = {}
+    for mode in ("numpy", "numba"):
+        saved = kernels.use(mode)
+        try:
+            asm = assemble(db, "sc_pl_solid_jam", 3, seed=4, unit_points="random",
+                           overrides={"lti_plants.plant": np.array([5.0, 227.0, 900.0])},
+                           extra_members=["hinf_global_pl"])
+            eng = Engine(asm.graph)
+        finally:
+            kernels.use(saved)
+        assert [m for _, m in eng._linear] == ([("lti_plants",)] if mode == "numba" else [])
+        res[mode] = eng.run(8.0, log=names)
+    x_fast, x_ref = res["numba"].final_state, res["numpy"].final_state  # the deviations from trim, float64
+    assert np.abs(x_ref).max() > 1e-3
+    np.testing.assert_allclose(x_fast, x_ref, rtol=0, atol=1e-9 * np.abs(x_ref).max())
+    for name in names:  # logged as float32: equal up to the rounding of nearly equal values
+        a, b = np.asarray(res["numba"][name], float), np.asarray(res["numpy"][name], float)
+        assert np.max(np.abs(a - b)) <= 2.0**-22 * np.abs(b).max(), name

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AssemblyError
-from ..graph.block import Block, BlockContext, Params, register_block
+from ..graph.block import Block, BlockContext, LinearForm, Params, register_block
 from . import rcam
 
 _CACHE: dict = {}
@@ -181,6 +181,17 @@ class LtiGridAircraft(Block):
         out = {name: y[:, k] for k, name in enumerate(rcam.OUTPUT_NAMES)}
         out["state"] = self.x0 + x
         return out
+
+    def linear_form(self) -> LinearForm:
+        """The plants as an affine system of the controls (so that, on the compiled path, the engine advances
+        them by RK4's map in one call, :mod:`fes.graph.linear`): ``dx/dt = A x + B u - B u0``, the outputs of
+        :data:`fes.aircraft.rcam.OUTPUT_NAMES` ``C x + D u + (y0 - D u0)``, then ``state`` = ``x + x0``."""
+        n = rcam.N_STATES
+        eye = np.broadcast_to(np.eye(n), (self.n_runs, n, n))
+        du0 = lambda M: np.einsum("rij,rj->ri", M, self.u0)  # noqa: E731
+        return LinearForm(self.A, self.B, np.concatenate([self.C, eye], axis=1),
+                          np.concatenate([self.D, np.zeros((self.n_runs, n, self.D.shape[2]))], axis=1),
+                          -du0(self.B), np.concatenate([self.y0 - du0(self.D), self.x0], axis=1))
 
     def describe(self):
         d = super().describe()
