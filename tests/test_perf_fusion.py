@@ -91,6 +91,56 @@ def test_fused_sensors_with_filters_delays_and_quantisation(compiled):
     assert np.ptp(a.signals["s1.measured"]) > 0
 
 
+@needs_numba
+@pytest.mark.parametrize("case", ["direct", "late"])
+def test_fused_servos_with_per_run_delays_and_a_late_command(compiled, case):
+    """Servos that differ in command delay (none, under a step, whole and fractional, per run), rod noise and
+    supply in one group: the same bits as one by one. In the ``late`` case each command is computed from the
+    servos' own held rods, after the group's output call in the pass (every member delays by a step or
+    more): the update writes the final command into the delay ring. The same engine run twice gives the same
+    bits (the group's noise and delay ring start afresh)."""
+    n, h = 6, 0.01
+    deg = np.pi / 180
+    base = {"time_constant": 0.15, "rate_limit": 25 * deg, "position_min": -25 * deg, "position_max": 25 * deg,
+            "grade": "transport"}
+
+    def graph():
+        g = Graph(base_step=h)
+        g.add(make_block("source.sine", "src", {"amplitude": 4 * deg, "frequency": 0.9}, n_runs=n, base_step=h))
+        specs = [
+            {"delay": 0.02, "hydraulic_supply": PerRun(rng.uniform(0.6, 1.0, n))},
+            {"delay": PerRun(rng.uniform(0.01, 0.09, n)), "grade": "custom"},
+            {"delay": PerRun(rng.uniform(0.01, 0.05, n))},
+        ]
+        if case == "direct":  # some runs under a step, and none: the command of the step
+            specs += [{"delay": PerRun(rng.uniform(0.0, 0.035, n))}, {"delay": 0.0}]
+        for i, spec in enumerate(specs):
+            g.add(make_block("actuator.servo", f"a{i}", {**base, **spec}, n_runs=n, base_step=h, seed=5))
+            if case == "direct":
+                g.connect("src.y", f"a{i}.command")
+            else:  # command = sine - 0.5 rod
+                g.add(make_block("math.gain", f"k{i}", {"gain": 0.5}, n_runs=n, base_step=h))
+                g.add(make_block("math.sum", f"c{i}", {"signs": "+-"}, n_runs=n, base_step=h))
+                g.connect(f"a{i}.rod", f"k{i}.u")
+                g.connect("src.y", f"c{i}.in1")
+                g.connect(f"k{i}.y", f"c{i}.in2")
+                g.connect(f"c{i}.y", f"a{i}.command")
+        return g, [f"a{i}.{p}" for i in range(len(specs)) for p in ("position", "rod", "rod_sensed", "current")]
+
+    rng = np.random.default_rng(6)
+    g, log = graph()
+    fused = Engine(g)
+    groups = list(fused.schedule.groups.values())
+    assert [len(m) for m in groups] == [len(log) // 4]
+    a = fused.run(1.0, log=log)
+    rng = np.random.default_rng(6)
+    g, log = graph()
+    b = Engine(g, fuse=False).run(1.0, log=log)
+    _same(a, b)
+    _same(fused.run(1.0, log=log), a)
+    assert np.ptp(a.signals["a1.rod_sensed"]) > 0 and np.ptp(a.signals["a2.rod"]) > 0
+
+
 # -- the scheduler's side, with a toy fusible block -------------------------------------------------------------
 
 

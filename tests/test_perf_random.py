@@ -63,3 +63,42 @@ def test_noise_buffer_is_batch_invariant(mode):
     alone = NoiseBuffer(RunStreams(2, np.array([4]), "w.turbulence"), (4,), block_steps=50)
     for _ in range(120):  # over two refills
         np.testing.assert_array_equal(batch.next()[4], alone.next()[0])
+
+
+def test_normals_rows_draw_each_stream_into_its_row(mode):
+    """The bank draw (fes.kernels.random.normals_rows): each stream's next numbers, in step order, into its
+    own row of one array; the rows of no stream are left as they were."""
+    from fes.kernels import random as kr
+
+    mode("numba")
+    runs = np.arange(50, 114)
+    names = ["a.noise", "b.noise", "c.noise"]
+    states = np.stack([RunStreams(3, runs, name)._states for name in names])
+    out = np.full((700, 5, len(runs)), 7.0)
+    kr.normals_rows(states, np.array([4, 0, 2]), out[:300])
+    kr.normals_rows(states, np.array([4, 0, 2]), out[300:])  # and the streams go on
+    for name, row in zip(names, (4, 0, 2)):
+        want = np.stack([g.standard_normal(700) for g in _numpy_runs(3, runs, name)], axis=1)
+        np.testing.assert_array_equal(out[:, row], want, err_msg=name)
+    assert np.all(out[:, [1, 3]] == 7.0)
+
+
+@pytest.mark.parametrize("kernel_mode", ["numba", "numpy"])
+def test_white_bank_rows_are_the_members_sequences(mode, kernel_mode):
+    """A fused group's noise bank (fes.systems.sensor.WhiteBank) gives, row by row, each member's own white
+    sequence (zeros for a member without noise), whatever the order of the steps asked: the same step
+    twice, a jump ahead, a restart from step 0."""
+    from fes.graph.block import BlockContext
+    from fes.systems.sensor import WhiteBank, WhiteSequence
+
+    mode(kernel_mode)
+    runs = np.array([3, 9, 1, 40, 2])
+    ctxs = [BlockContext(name=f"s{i}", n_runs=5, base_step=0.01, seed=4, run_indices=runs) for i in range(4)]
+    bank = WhiteBank([ctxs[0], None, ctxs[2], ctxs[3]], "noise", 5)
+    alone = [WhiteSequence(c, "noise") for c in ctxs]
+    for k in [0, 1, 1, 2, 70, 71, 200, 5, 6, 0, 130]:
+        got = bank(k).copy()
+        assert got.shape == (4, 5)
+        for m in (0, 2, 3):
+            np.testing.assert_array_equal(got[m], alone[m](k), err_msg=f"member {m}, step {k}")
+        assert not got[1].any()

@@ -1,0 +1,57 @@
+"""The engine's log recorder (fes.graph.engine._Recorder): what it stores is each sample's float32, in place, on
+either kernel path, whatever the signals' shapes, dtypes and layouts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fes import kernels
+from fes.graph.engine import _Recorder
+
+
+@pytest.fixture
+def mode():
+    saved = kernels.mode()
+    yield kernels.use
+    kernels.use(saved)
+
+
+@pytest.mark.parametrize("kernel_mode", ["numba", "numpy"])
+@pytest.mark.parametrize("n_log", [1, 31, 32, 70])
+def test_recorder_stores_each_sample_as_float32(mode, kernel_mode, n_log):
+    """Scalar and vector signals, float64, float32 and bool values, a strided view, and a sample given as one
+    value for every run (broadcast, as an assignment would): the logs are the samples cast to float32."""
+    if kernel_mode == "numba" and not kernels.HAVE_NUMBA:
+        pytest.skip("numba is not installed")
+    mode(kernel_mode)
+    n = 5
+    shapes = {"a.x": (), "b.y": (3,), "c.z": (), "d.w": (2, 2)}
+    rng = np.random.default_rng(1)
+    rec = _Recorder(shapes, n, n_log)
+    want = {name: np.empty((n, n_log, *shape), dtype=np.float32) for name, shape in shapes.items()}
+    for j in range(n_log):
+        wide = rng.normal(size=(n, 4)) * 1e3
+        sig = {
+            ("a", "x"): wide[:, 1],  # a column of a wider array: strided
+            ("b", "y"): rng.normal(size=(n, 3)).astype(np.float32),
+            ("c", "z"): rng.normal(size=n) > 0,
+            ("d", "w"): rng.normal(size=(n, 2, 2)),
+        }
+        if j == 3:
+            sig[("c", "z")] = np.array([2.5])  # one value for all runs
+        for (b, p), v in sig.items():
+            want[f"{b}.{p}"][:, j] = v
+        rec.record(sig)
+    logs = rec.finish()
+    assert logs.keys() == want.keys()
+    for name, log in logs.items():
+        assert log.dtype == np.float32 and log.shape == want[name].shape
+        np.testing.assert_array_equal(log, want[name], err_msg=name)
+
+
+def test_recorder_without_signals(mode):
+    rec = _Recorder({}, 4, 40)
+    for _ in range(40):
+        rec.record({})
+    assert rec.finish() == {}
