@@ -6,7 +6,7 @@ import scipy.linalg
 from scipy.optimize import minimize_scalar
 
 from fes.aircraft import turbulence as tb
-from fes.graph.testing import make_block
+from fes.graph.testing import PerRun, make_block
 
 FT = 0.3048
 KT = 1852.0 / 3600.0
@@ -155,3 +155,44 @@ def test_steady_wind_blows_from_its_direction():
                    n_runs=2)
     np.testing.assert_allclose(b.output(0.0, None, b.initial_discrete(), {})["wind"], [[0, 15 * KT, 0]] * 2,
                                atol=1e-12)
+
+
+@pytest.mark.parametrize("gust", [False, True])
+def test_compiled_wind_block_flies_the_numpy_one(gust):
+    """The wind block on the compiled path (fes.kernels.wind, its noise drawn in short blocks) against the
+    numpy path: turbulence at altitudes in the three bands of the scales, per-run speeds, with and without a
+    discrete gust (whose distance flown only a gust reads), to 1e-9 over 300 steps."""
+    from fes import kernels
+
+    if not kernels.HAVE_NUMBA:
+        pytest.skip("numba is not installed")
+    n, dt = 9, 0.01
+    params = {"turbulence": "moderate"}
+    if gust:
+        params.update(gust_start=PerRun(np.array([0.5, 1.0, 2.0] * 3)), gust_amplitude=[1.0, -2.0, 3.0],
+                      gust_length=[40.0] * 3)
+    alt = np.array([0.0, 150.0, 304.8, 305.0, 400.0, 609.6, 700.0, 2000.0, 9000.0])
+    out = {}
+    for mode in ("numpy", "numba"):
+        saved = kernels.use(mode)
+        try:
+            b = make_block("atmosphere.wind", "wind", params, n_runs=n, base_step=dt, seed=4)
+        finally:
+            kernels.use(saved)
+        assert (b._kernel is not None) == (mode == "numba")
+        z = b.initial_discrete()
+        rows = []
+        for k in range(300):
+            u = {"tas": 70.0 + 10.0 * np.sin(0.01 * k + np.arange(n)), "altitude": alt + 0.1 * k}
+            o = b.output(k * dt, None, z, u)
+            rows.append(np.concatenate([o["gust"], o["gust_rates"]], axis=1))
+            z = b.update(k * dt, None, z, u)
+        out[mode] = np.stack(rows)
+        if gust:
+            out[mode + ".distance"] = z["gust_distance"]
+    scale = np.abs(out["numpy"]).max(axis=(0, 1))
+    assert np.max(np.abs(out["numba"] - out["numpy"]) / scale) < 1e-9
+    assert np.ptp(out["numpy"][:, :, 0]) > 0
+    if gust:
+        np.testing.assert_array_equal(out["numba.distance"], out["numpy.distance"])
+        assert np.abs(out["numpy"][-1, :, 2]).max() > 1.0  # the gusts blew

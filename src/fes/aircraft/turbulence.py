@@ -242,6 +242,13 @@ def discrete_gust(distance, amplitude, length, shape: str = "hold"):
     return np.where(x <= 0.0, 0.0, out)
 
 
+def _runs(value, n: int) -> np.ndarray:
+    """``value`` as a contiguous float (n,) array (itself where it is one already)."""
+    if isinstance(value, np.ndarray) and value.shape == (n,) and value.dtype == np.float64 and value.flags.c_contiguous:
+        return value
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=float), (n,)))
+
+
 def steady_wind(speed, direction):
     """North-east-down wind velocity (..., 3) m/s of a horizontal wind of ``speed`` (m/s) blowing *from*
     ``direction`` (rad clockwise from north, the meteorological convention)."""
@@ -287,8 +294,6 @@ class WindBlock(Block):
         self._gust_start = self._scalar("gust_start", np.inf)
         # a discrete gust in some run (an onset and a non-zero amplitude); else the gust term is 0 throughout
         self._gust_ever = bool(np.any(np.isfinite(self._gust_start)[:, None] & (self._gust_amplitude != 0)))
-        # no onset in any run: the distance flown since the onset stays 0 (the state's zeros serve, unchanged)
-        self._no_onset = bool(np.all(self._gust_start == np.inf))
         self._wingspan = self._scalar("wingspan", 44.8)
         from .. import kernels
 
@@ -351,29 +356,37 @@ class WindBlock(Block):
 
     def update(self, t, x, z, u):
         dt = self.sample_time
+        if self._kernel is not None:
+            return self._update_kernel(t, z, u)
         tas = np.broadcast_to(np.asarray(u["tas"], dtype=float), (self.n_runs,))
         alt = np.broadcast_to(np.asarray(u["altitude"], dtype=float), (self.n_runs,))
         start = self._gust_start
         # distance flown since the gust onset, at the end of this step
-        if self._kernel is not None and self._no_onset:
-            dist = z["gust_distance"]  # zeros from the start: where(t + dt > inf, ..., 0) is 0
-        else:
-            dist = np.where(t + dt > start, z["gust_distance"] + tas * np.clip(t + dt - start, 0.0, dt), 0.0)
+        dist = np.where(t + dt > start, z["gust_distance"] + tas * np.clip(t + dt - start, 0.0, dt), 0.0)
         new = {"gust_distance": dist, "gust": z["gust"], "gust_rates": z["gust_rates"]}
-        if self._kernel is not None:
-            from ..kernels.wind import dryden_step as step
-
-            n = self.n_runs
-            wingspan, w20, table = self._kernel
-            out = {k: np.empty(n) for k in ("dryden_u", "dryden_p")}
-            out.update({k: np.empty((n, 3)) for k in ("dryden_v", "dryden_w", "gust", "gust_rates")})
-            step(z["dryden_u"], z["dryden_v"], z["dryden_w"], z["dryden_p"], self._noise.next(),
-                 np.ascontiguousarray(tas), np.ascontiguousarray(alt), float(dt), wingspan, w20, table,
-                 out["dryden_u"], out["dryden_v"], out["dryden_w"], out["dryden_p"], out["gust"], out["gust_rates"])
-            new.update(out)
-        elif self._noise is not None:
+        if self._noise is not None:
             s = DrydenState(u=z["dryden_u"], v=z["dryden_v"], w=z["dryden_w"], p=z["dryden_p"])
             s, gust, rates = dryden_step(s, self._noise.next(), tas, alt, dt, self._wingspan,
                                          self.intensity)  # fmt: skip
             new.update(gust=gust, gust_rates=rates, **{f"dryden_{k}": v for k, v in s.items()})
+        return new
+
+    def _update_kernel(self, t, z, u):
+        """:meth:`update` with the compiled Dryden step (fes.kernels.wind); the same numbers."""
+        from ..kernels.wind import dryden_step as step
+
+        dt = self.sample_time
+        n = self.n_runs
+        tas, alt = (_runs(u[p], n) for p in ("tas", "altitude"))
+        if self._gust_ever:  # distance flown since the gust onset, at the end of this step
+            start = self._gust_start
+            dist = np.where(t + dt > start, z["gust_distance"] + tas * np.clip(t + dt - start, 0.0, dt), 0.0)
+        else:  # no gust in any run: nothing reads the distance, which stays as it started
+            dist = z["gust_distance"]
+        wingspan, w20, table = self._kernel
+        new = {"gust_distance": dist, "dryden_u": np.empty(n), "dryden_p": np.empty(n), "dryden_v": np.empty((n, 3)),
+               "dryden_w": np.empty((n, 3)), "gust": np.empty((n, 3)), "gust_rates": np.empty((n, 3))}
+        step(z["dryden_u"], z["dryden_v"], z["dryden_w"], z["dryden_p"], self._noise.next(), tas, alt, float(dt),
+             wingspan, w20, table, new["dryden_u"], new["dryden_v"], new["dryden_w"], new["dryden_p"], new["gust"],
+             new["gust_rates"])
         return new

@@ -40,17 +40,42 @@ def _chi(x):
 
 
 @jit(inline=True)
-def _scales(altitude, w20, table_sigma, out):
-    """``dryden_scales`` of one altitude (m): out = sigma_u, sigma_v, sigma_w, L_u, L_v, L_w (SI)."""
+def _phi1_chi(x):
+    """``(_phi1(x), _chi(x))``, the one ``expm1(-x)`` computed once."""
+    if abs(x) < 1e-6:
+        return 1.0 - x / 2.0 + x * x / 6.0, 0.5 - x / 6.0 + x * x / 24.0
+    em = math.expm1(-x)
+    if abs(x) < 1e-4:
+        return -em / x, 0.5 - x / 6.0 + x * x / 24.0
+    return -em / x, (x + em) / (x * x)
+
+
+@jit(inline=True)
+def _band_constants(table_sigma):
+    """What the scales of every altitude from 1000 ft up share: ``k**0.4`` and ``k**1.2`` at ``h = 1000 ft``
+    (the low-altitude formulas take ``min(h, 1000)``), and the table's sigma at 2000 ft (the high-altitude
+    one takes ``max(h, 2000)``); computed once per call by the same expressions."""
+    k = 0.177 + 0.000823 * 1000.0
+    return k**0.4, k**1.2, _interp(2000.0, _TABLE_ALT, table_sigma)
+
+
+@jit(inline=True)
+def _scales(altitude, w20, table_sigma, band, out):
+    """``dryden_scales`` of one altitude (m): out = sigma_u, sigma_v, sigma_w, L_u, L_v, L_w (SI). ``band``:
+    :func:`_band_constants`, which serve where ``min(h, 1000)`` is 1000 ft and ``max(h, 2000)`` is 2000 ft."""
     h = max(altitude / _FT, _FLOOR)
     hl = min(h, 1000.0)
-    k = 0.177 + 0.000823 * hl
+    if hl == 1000.0:
+        k04, k12 = band[0], band[1]
+    else:
+        k = 0.177 + 0.000823 * hl
+        k04, k12 = k**0.4, k**1.2
     sw_lo = 0.1 * w20 / _FT
-    suv_lo = sw_lo / k**0.4
-    luv_lo = hl / k**1.2
+    suv_lo = sw_lo / k04
+    luv_lo = hl / k12
     lw_lo = hl
     hh = max(h, 2000.0)
-    s_hi = _interp(hh, _TABLE_ALT, table_sigma)
+    s_hi = band[2] if hh == 2000.0 else _interp(hh, _TABLE_ALT, table_sigma)
     l_hi = 1750.0
     blend = min(max((h - 1000.0) / 1000.0, 0.0), 1.0)
     if h <= 1000.0:
@@ -79,8 +104,9 @@ def _pair(x1, x2, z, tau, tau_rot, dt, e, out):
     e_mu = math.exp(-mu * dt)
     ld = lam * dt
     d = (mu - lam) * dt
-    i0 = a * dt * _phi1(d)
-    i1 = a * dt * dt * _chi(d)
+    p1, ch = _phi1_chi(d)
+    i0 = a * dt * p1
+    i1 = a * dt * dt * ch
     rt = math.sqrt(tau)
     g1 = rt * (1.0 - a)
     g2 = rt * (1.0 - a * (1.0 + ld))
@@ -102,10 +128,11 @@ def dryden_step(u, v, w, p, noise, tas, altitude, dt, wingspan, w20, table_sigma
     sc = np.empty(6)
     tmp = np.empty(3)
     sqrt_dt = math.sqrt(dt)
+    band = _band_constants(table_sigma)
     for i in range(n):
         b = wingspan[i] if wingspan.shape[0] > 1 else wingspan[0]
         v_air = max(tas[i], 1.0)
-        _scales(altitude[i], w20, table_sigma, sc)
+        _scales(altitude[i], w20, table_sigma, band, sc)
         su, sv, sw, lu, lv, lw = sc[0], sc[1], sc[2], sc[3], sc[4], sc[5]
         tau_u, tau_v, tau_w = lu / v_air, lv / v_air, lw / v_air
         tau_p = 4.0 * b / (_PI * v_air)
