@@ -141,6 +141,49 @@ def test_fused_servos_with_per_run_delays_and_a_late_command(compiled, case):
     assert np.ptp(a.signals["a1.rod_sensed"]) > 0 and np.ptp(a.signals["a2.rod"]) > 0
 
 
+@needs_numba
+@pytest.mark.parametrize("kinds", ["all", "plain"])
+def test_compiled_sensors_are_the_numpy_ones(kinds):
+    """Healthy sensors on the compiled path (fused, and one by one) against the numpy path, with filters,
+    delays (whole and fractional, per run), quantisation, per-run figures and noise; or (``plain``) only
+    sensors without filter or delay, whose filter states the kernel leaves alone: the same bits."""
+    n, h = 6, 0.01
+
+    def graph():
+        rng = np.random.default_rng(9)
+        g = Graph(base_step=h)
+        g.add(make_block("source.sine", "src", {"amplitude": 0.3, "frequency": 0.7}, n_runs=n, base_step=h))
+        specs = [
+            {"grade": "transport", "signal": "theta", "scale_factor": 1.01, "quantum": 0.001},
+            {"grade": "custom", "noise": PerRun(rng.uniform(0.001, 0.01, n)), "bias": PerRun(rng.normal(0, 0.01, n))},
+        ]
+        if kinds == "all":
+            specs += [
+                {"grade": "subscale", "signal": "phi"},
+                {"grade": "custom", "delay": PerRun(rng.uniform(0.0, 0.035, n)), "noise": 0.01},
+                {"grade": "custom", "time_constant": PerRun(rng.uniform(0.0, 0.08, n)), "quantum": 0.002},
+            ]
+        for i, spec in enumerate(specs):
+            g.add(make_block("sensor.angle", f"s{i}", spec, n_runs=n, base_step=h, seed=3))
+            g.connect("src.y", f"s{i}.value")
+        return g, [f"s{i}.measured" for i in range(len(specs))]
+
+    runs = {}
+    for mode, fuse in (("numpy", False), ("numba", True), ("numba", False)):
+        saved = kernels.use(mode)
+        try:
+            g, log = graph()
+            assert all(g.blocks[name.split(".")[0]]._kernel == (mode == "numba") for name in log)
+            seen = []  # the readings in float64 (the logs are float32)
+            Engine(g, fuse=fuse).run(1.0, observers=[lambda k, t, view: seen.append([view[s].copy() for s in log])])
+            runs[mode, fuse] = np.array(seen)
+        finally:
+            kernels.use(saved)
+    np.testing.assert_array_equal(runs["numba", True], runs["numpy", False])
+    np.testing.assert_array_equal(runs["numba", False], runs["numpy", False])
+    assert np.ptp(runs["numpy", False][:, 1]) > 0
+
+
 # -- the scheduler's side, with a toy fusible block -------------------------------------------------------------
 
 

@@ -25,18 +25,20 @@ def _at(a, m, i):
 
 
 @jit
-def sensor_hits(value, scale, bias, a, filtered, whole, frac, interp, length, noise, white, noise_on, quantum,
-                primed, filt, buf, y, filt_next, buf_next):
+def sensor_hits(value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white, noise_on,
+                quantum, primed, filt, buf, y, filt_next, buf_next):
     """One hit of ``M`` healthy sensors (see :meth:`fes.systems.sensor.Sensor._hit`): the readings ``y``
     (M, n), the filter states and the delay buffers (M, n, L) after the hit. Member ``m`` uses the first
-    ``length[m]`` samples of its buffer (``buf_next`` is not written for a member without a delay line)."""
+    ``length[m]`` samples of its buffer (``buf_next`` is not written for a member without a delay line).
+    Where ``filtering`` is False (no run of any member has a filter), the filter states are neither read nor
+    written: a sensor without a filter reads its sensed value itself, so nothing reads them."""
     members, n = value.shape
     shared = (scale.shape[1] == 1 and bias.shape[1] == 1 and a.shape[1] == 1 and noise.shape[1] == 1
               and quantum.shape[1] == 1)
     for m in range(members):
         if length[m] > 0 or not shared:
-            _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, length, noise, white, noise_on,
-                           quantum, primed, filt, buf, y, filt_next, buf_next)
+            _sensor_member(m, value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white,
+                           noise_on, quantum, primed, filt, buf, y, filt_next, buf_next)
             continue
         # no delay line and the same figures in every run: the member's figures read once, a plain loop over
         # the runs (the arithmetic of _sensor_member, term by term)
@@ -45,19 +47,22 @@ def sensor_hits(value, scale, bias, a, filtered, whole, frac, interp, length, no
         noisy = noise_on[m]
         for i in range(n):
             mv = s_m * value[m, i] + b_m
-            fi = filt[m, i] if primed[m, i] else mv
-            yi = fi if filtered[m, i] else mv
+            if filtering:
+                fi = filt[m, i] if primed[m, i] else mv
+                yi = fi if filtered[m, i] else mv
+                filt_next[m, i] = a_m * fi + c_m * mv
+            else:
+                yi = mv
             if noisy:
                 yi = yi + w_m * white[m, i]
             if q_m > 0:
                 yi = q_m * math.floor(yi / q_m + 0.5)
             y[m, i] = yi
-            filt_next[m, i] = a_m * fi + c_m * mv
 
 
 @jit(inline=True)
-def _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, length, noise, white, noise_on, quantum,
-                   primed, filt, buf, y, filt_next, buf_next):
+def _sensor_member(m, value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white, noise_on,
+                   quantum, primed, filt, buf, y, filt_next, buf_next):
     """:func:`sensor_hits` for member ``m`` in general: figures per run, a delay line."""
     n = value.shape[1]
     length_m = length[m]
@@ -66,7 +71,9 @@ def _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, leng
     for i in range(n):
         mv = _at(scale, m, i) * value[m, i] + _at(bias, m, i)
         p = primed[m, i]
-        fi = filt[m, i] if p else mv
+        fi = mv
+        if filtering:
+            fi = filt[m, i] if p else mv
         f = fi if filtered[m, i] else mv
         if length_m == 0:
             yi = f
@@ -87,8 +94,9 @@ def _sensor_member(m, value, scale, bias, a, filtered, whole, frac, interp, leng
         if qi > 0:
             yi = qi * math.floor(yi / qi + 0.5)
         y[m, i] = yi
-        ai = _at(a, m, i)
-        filt_next[m, i] = ai * fi + (1.0 - ai) * mv
+        if filtering:
+            ai = _at(a, m, i)
+            filt_next[m, i] = ai * fi + (1.0 - ai) * mv
 
 
 @jit(inline=True)

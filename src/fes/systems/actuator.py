@@ -65,7 +65,7 @@ from ..blocks._base import ParameterError, compact, sample_time, scalar, text
 from ..errors import AssemblyError
 from ..graph.block import Block, BlockContext, FusedBlocks, Params, register_block
 from .faults import SIGNAL_EFFECTS, FaultMode, SignalFaults, injections, oscillation
-from .sensor import GRADES, DelayLine, MemberBank, StepMemo, WhiteBank, WhiteSequences, _Flat, figures
+from .sensor import GRADES, DelayLine, MemberBank, StepMemo, WhiteBank, WhiteSequences, figures
 
 
 def _accepts(mode: FaultMode) -> str | None:
@@ -434,11 +434,11 @@ class FusedServos(FusedBlocks):
 
     def output(self, t, z, u):
         out, z_next = self._step(t, z, u)
-        self._memo.keep(t, z, _Flat(u), z_next)
+        self._memo.keep_members(t, z, u, z_next)
         return out
 
     def update(self, t, z, u):
-        z_next = self._memo.get(t, z, _Flat(u))
+        z_next = self._memo.get_members(t, z, u)
         if z_next is None and self._bank.command_free:  # a command came later in the pass than the output call
             z_next = self._bank.with_command(self._memo.same_step(t, z), self._commands(z, u))
         return z_next if z_next is not None else self._step(t, z, u)[1]

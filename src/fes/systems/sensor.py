@@ -329,6 +329,21 @@ class StepMemo:
             return None
         return self._value
 
+    # a fused group's inputs, one dict per member (always the same ports in the same order): their arrays
+    def keep_members(self, t: float, z: dict, u, value) -> None:
+        self._key = (t, z, [arr for inputs in u for arr in inputs.values()])
+        self._value = value
+
+    def get_members(self, t: float, z: dict, u):
+        key = self._key
+        if key is None or key[0] != t or key[1] is not z:
+            return None
+        kept = key[2]
+        now = [arr for inputs in u for arr in inputs.values()]
+        if len(now) != len(kept) or any(a is not b for a, b in zip(now, kept)):
+            return None
+        return self._value
+
 
 def quantise(v: np.ndarray, quantum: np.ndarray) -> np.ndarray:
     """``v`` rounded to the nearest multiple of ``quantum`` per run (unchanged where ``quantum`` is 0)."""
@@ -500,18 +515,20 @@ class _SensorBank(MemberBank):
         self.noise, self.quantum = self.stack("noise"), self.stack("quantum")
         self.filtered = np.stack([np.broadcast_to(b._filtered, (n,)) for b in members])
         self.delayed = bool(self.length.any())
+        self.filtering = bool(self.filtered.any())
 
     def hit(self, value, white, primed, filt, buf):
         """Readings (M, n) and the next filter states and buffers of one hit; arguments (M, n) and (M, n, L)."""
         from ..kernels.servo import sensor_hits
 
-        y, filt_next = np.empty(value.shape), np.empty(value.shape)
-        # without a delay line in any member the buffers stay as they are (state arrays are never written in
-        # place, so the same array serves)
+        y = np.empty(value.shape)
+        # without a filter (a delay line) in any member the filter states (buffers) stay as they are, unread
+        # (state arrays are never written in place, so the same array serves)
+        filt_next = np.empty(value.shape) if self.filtering else filt
         buf_next = np.empty_like(buf) if self.delayed else buf
         sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
-                    self.whole, self.frac, self.interp, self.length, self.noise, white, self.noise_on, self.quantum,
-                    primed, filt, buf, y, filt_next, buf_next)
+                    self.filtering, self.whole, self.frac, self.interp, self.length, self.noise, white, self.noise_on,
+                    self.quantum, primed, filt, buf, y, filt_next, buf_next)
         return y, {"filter": filt_next, "buffer": buf_next}
 
 
@@ -547,19 +564,12 @@ class FusedSensors(FusedBlocks):
 
     def output(self, t, z, u):
         out, z_next = self._hit(t, z, u)
-        self._memo.keep(t, z, _Flat(u), z_next)
+        self._memo.keep_members(t, z, u, z_next)
         return out
 
     def update(self, t, z, u):
-        z_next = self._memo.get(t, z, _Flat(u))
+        z_next = self._memo.get_members(t, z, u)
         return z_next if z_next is not None else self._hit(t, z, u)[1]
-
-
-class _Flat(dict):
-    """The members' input dicts of a fused call as one mapping (member index, port) -> array, for StepMemo."""
-
-    def __init__(self, inputs):
-        super().__init__(((m, p), v) for m, d in enumerate(inputs) for p, v in d.items())
 
 
 _SI = {"angle": "rad", "angular_rate": "rad/s", "dimensionless": "1", "speed": "m/s", "length": "m",
