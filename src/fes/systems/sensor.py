@@ -329,12 +329,14 @@ class StepMemo:
             return None
         return self._value
 
-    # a fused group's inputs, one dict per member (always the same ports in the same order): their arrays
     def keep_members(self, t: float, z: dict, u, value) -> None:
+        """:meth:`keep` for a fused group, whose inputs ``u`` are one dict per member (the same ports in the
+        same order at every call): the key is their arrays in a list."""
         self._key = (t, z, [arr for inputs in u for arr in inputs.values()])
         self._value = value
 
     def get_members(self, t: float, z: dict, u):
+        """:meth:`get` for a fused group's inputs (see :meth:`keep_members`)."""
         key = self._key
         if key is None or key[0] != t or key[1] is not z:
             return None
