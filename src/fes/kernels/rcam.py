@@ -454,7 +454,7 @@ class RcamKernel:
         trig = np.empty((self.n, 6))
         outputs(xc, controls, wind, gust, rates, self.K, self._rows, out, k1, trig)
         # keep the inputs alive with the key, so their ids cannot be reused by other arrays meanwhile
-        self._memo = (self._key(t, x, u), k1, trig, tuple(u.values()), x)
+        self._memo = (self._key(t, x, u), k1, trig, (controls, wind, gust, rates), tuple(u.values()), x)
         return {name: out[j] for j, name in self._names}
 
     def derivative(self, x, u) -> np.ndarray:
@@ -467,9 +467,12 @@ class RcamKernel:
     def rk4_step(self, t, h, x, u) -> np.ndarray:
         memo, self._memo = self._memo, None
         have = memo is not None and memo[0] == self._key(t, x, u)
-        k1, trig = (memo[1], memo[2]) if have else (np.empty((self.n, 14)), np.empty((self.n, 6)))
+        if have:  # the inputs of the output call, gathered then
+            k1, trig, (controls, wind, gust, rates) = memo[1:4]
+        else:
+            k1, trig = np.empty((self.n, 14)), np.empty((self.n, 6))
+            controls, (wind, gust, rates) = self._inputs(u)
         xc = np.ascontiguousarray(x, dtype=float)
-        controls, (wind, gust, rates) = self._inputs(u)
         x_next = np.empty((self.n, 14))
         rk4_step(xc, controls, wind, gust, rates, self.K, float(h), k1, trig, have, x_next)
         return x_next
