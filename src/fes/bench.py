@@ -224,13 +224,17 @@ def closed_loop(n_runs: int, duration: float, workers: int, kind: str = "engine"
     }  # fmt: skip
 
 
-def jsbsim(duration: float, workers: int, flights: int = 4) -> dict:
-    """JSBSim's A320: ``flights`` flights of ``duration`` s per process, one process per core."""
-    res = _parallel(_jsbsim_worker, [(flights, duration)] * workers)
-    flight = sum(r["flight_s"] for r in res)
-    wall = max(r["wall_s"] for r in res)
+def jsbsim(duration: float, workers: int, flights: int = 16, repeats: int = 3) -> dict:
+    """JSBSim's A320: ``flights`` flights of ``duration`` s per process, one process per core, ``repeats``
+    times; the median rate (a repeat is a few seconds, and JSBSim's rate varies by 20 % from one to the
+    next on a shared machine)."""
+    rates = []
+    for _ in range(repeats):
+        res = _parallel(_jsbsim_worker, [(flights, duration)] * workers)
+        rates.append(sum(r["flight_s"] for r in res) / max(r["wall_s"] for r in res))
     return {"model": "A320 (JSBSim, C++)", "flights": flights * workers, "duration_s": duration,
-            "workers": workers, "rate_hz": res[0]["rate_hz"], "flight_seconds_per_second": flight / wall,
+            "workers": workers, "rate_hz": res[0]["rate_hz"], "repeats": repeats,
+            "flight_seconds_per_second": float(np.median(rates)), "repeat_rates": rates,
             "turbulence": "MIL-F-8785C Dryden, moderate"}  # fmt: skip
 
 
