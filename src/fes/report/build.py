@@ -44,8 +44,11 @@ class _Fig:
 
 
 def _png(fig: Figure) -> str:
+    """The figure as a base64 PNG; its layout, computed for this first drawing, is then kept for the PDF's
+    (a constrained layout takes as long to compute as the figure to draw)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
+    fig.set_layout_engine("none")
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 

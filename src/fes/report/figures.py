@@ -12,6 +12,7 @@ import re
 
 import numpy as np
 from matplotlib import __version__ as mpl_version
+from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
 from ..fom.assessment import Assessment
@@ -131,8 +132,10 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     t_mask = float(np.nanmax(a.context.t_mask[runs])) if len(runs) else 0.0
     for c, ax in enumerate(axes):
         rep = y[~nominal, :, c]
-        if rep.size:
-            ax.plot(t, rep.T, color="0.6", lw=0.5, alpha=0.5)
+        if rep.size:  # one collection, drawn in one go, and an image in the PDF (some 10^5 points a panel)
+            segments = np.stack([np.broadcast_to(t, rep.shape), rep], axis=-1)
+            ax.add_collection(LineCollection(segments, colors="0.6", linewidths=0.5, alpha=0.5, rasterized=True))
+            ax.autoscale_view()
         if nominal.any():
             ax.plot(t, y[nominal, :, c].T, color="k", lw=1.4, label="nominal run")
         if thr is not None and np.isfinite(thr[c]):
