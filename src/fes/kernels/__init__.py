@@ -2,12 +2,13 @@
 
 The hot blocks of the closed loop (:mod:`fes.aircraft.rcam`, :mod:`fes.aircraft.turbulence`,
 :mod:`fes.systems.sensor`, :mod:`fes.systems.actuator`, :mod:`fes.systems.control_laws`,
-:mod:`fes.systems.pilot`, the state-space blocks) are written in numpy, one array operation over all runs at a
-time. At the batch sizes of a campaign chunk (hundreds to a few thousand runs) numpy's cost per call
-dominates: RCAM alone is some 250 array operations per evaluation. The kernels here compute the same
-equations with a loop over runs compiled by numba, one call per block (or per fused group of blocks,
-:class:`fes.graph.block.FusedBlocks`) and step, in the same order of operations; :mod:`.random` draws the
-per-run noise streams, numpy's very numbers, for all runs in one loop.
+:mod:`fes.systems.pilot`, the state-space blocks, the global filters of :mod:`fes.fdd.reference`) are
+written in numpy, one array operation over all runs at a time. At the batch sizes of a campaign chunk
+(hundreds to a few thousand runs) numpy's cost per call dominates: RCAM alone is some 250 array operations
+per evaluation. The kernels here compute the same equations with a loop over runs compiled by numba, one
+call per block (or per fused group of blocks, :class:`fes.graph.block.FusedBlocks`) and step, in the same
+order of operations; :mod:`.random` draws the per-run noise streams, numpy's very numbers, for all runs in
+one loop.
 
 Selection
     ``FES_KERNELS=numpy`` in the environment selects the plain numpy path everywhere (the reference: the
@@ -21,17 +22,18 @@ Results
     hold on either path: a run gives the same bits alone or inside any batch, and a batch the same bits on
     any worker with the same package versions and CPU family. The two paths are not bit-identical to each
     other: numpy evaluates ``sin``, ``arctan2`` and ``power`` with its own SIMD routines and the kernels with
-    the C library's, which may differ in the last bit, and RCAM's kernel multiplies by reciprocals where
-    the numpy code divides; the kernels agree with numpy to about 1e-13 relative on one evaluation, and a
-    closed-loop run to far better than 1e-9 over seconds of flight. The random draws are the same bits on
-    both paths.
+    the C library's, which may differ in the last bit, RCAM's kernel multiplies by reciprocals where the
+    numpy code divides and takes its RK4 stages' attitude sin and cos from the step's by a short series, and
+    the global filters sum their products in column order where numpy's ``einsum`` picks its own; the
+    kernels agree with numpy to about 1e-13 relative on one evaluation, and a closed-loop run to far better
+    than 1e-9 over seconds of flight. The random draws are the same bits on both paths.
 
 JIT cache
     The kernels are compiled on first use and cached on disk (``cache=True``): numba writes the cache in a
     ``__pycache__`` folder beside this package, or, where that is not writable (a wheel installed into a
     read-only site-packages), in ``NUMBA_CACHE_DIR`` or the user's cache folder. So one process per
-    environment pays the compilation (some 10 s for all kernels); CI keeps it across the test session and
-    every worker of a campaign loads the compiled code in a fraction of a second.
+    environment pays the compilation (some 40 s for the kernels of the benchmark's closed loop); CI keeps it
+    across the test session and every worker of a campaign loads the compiled code in a fraction of a second.
 """
 
 from __future__ import annotations
