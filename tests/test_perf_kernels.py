@@ -54,6 +54,14 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300 + np.abs(b).max() * 1e-6)))
 
 
+def _ports(u, wind, gust, rates):
+    from fes.kernels import rcam as kr
+
+    ports = dict(zip(kr._CONTROL_PORTS, np.ascontiguousarray(u.T)))
+    ports.update(wind=wind, gust=gust, gust_rates=rates)
+    return ports
+
+
 @pytest.mark.parametrize("per_run", [False, True])
 def test_rcam_kernel_matches_numpy(per_run):
     from fes.kernels import rcam as kr
@@ -68,15 +76,17 @@ def test_rcam_kernel_matches_numpy(per_run):
     ev = rcam.evaluate(x, u, c, wind, gust, rates)
     K = kr.pack(c, n)
     assert K.shape[0] == (n if per_run else 1)
-    xdot, aux = np.empty((n, 14)), np.empty((n, 11))
+    xdot, aux = np.empty((n, 14)), np.empty((n, kr.N_AUX))
     kr.evaluate(x, u, wind, gust, rates, K, xdot, aux)
     assert _rel(xdot, ev.xdot) < 1e-12
+    kernel = kr.RcamKernel(c, n)
+    ports = _ports(u, wind, gust, rates)
+    got = kernel.outputs(0.0, x, ports)
     ref = rcam.outputs(x, u, c, wind, gust, rates)
-    out, k1, trig = np.empty((25, n)), np.empty((n, 14)), np.empty((n, 6))
-    kr.outputs(x, u, wind, gust, rates, K, np.ones(25, dtype=bool), out, k1, trig)
-    for j, name in enumerate(kr._STATE_PORTS + kr.AIR_DATA_ROWS):
-        assert _rel(out[j], ref[name]) < 1e-12, name
-    np.testing.assert_array_equal(k1, xdot)
+    for name in kr._STATE_PORTS + kr.AIR_DATA_ROWS:
+        assert _rel(got[name], ref[name]) < 1e-12, name
+    # the step's own evaluation over runs starts its series with zero steps: the library's values, bit for bit
+    np.testing.assert_array_equal(kernel._work[kr._W_K1:kr._W_K1 + 14, :n].T, xdot)
     # the fused RK4 step against RK4 written out with the numpy derivative
     h = 0.01
     f = lambda s: rcam.derivative(s, u, c, wind, gust, rates)  # noqa: E731
@@ -85,13 +95,11 @@ def test_rcam_kernel_matches_numpy(per_run):
     a3 = f(x + 0.5 * h * a2)
     a4 = f(x + h * a3)
     want = x + (h / 6.0) * (a1 + 2.0 * (a2 + a3) + a4)
-    got = np.empty((n, 14))
-    kr.rk4_step(x, u, wind, gust, rates, K, h, k1, trig, True, got)
-    assert _rel(got - x, want - x) < 1e-9  # the increment, relative: the state itself would hide errors
-    # without the first stage, the step computes it (and the attitude's sin and cos) itself: the same bits
-    again = np.empty((n, 14))
-    kr.rk4_step(x, u, wind, gust, rates, K, h, np.empty((n, 14)), np.empty((n, 6)), False, again)
-    np.testing.assert_array_equal(again, got)
+    step = kernel.rk4_step(0.0, h, x, ports)
+    assert _rel(step - x, want - x) < 1e-9  # the increment, relative: the state itself would hide errors
+    # without the output call, the step evaluates its state itself: the same bits
+    again = kr.RcamKernel(c, n).rk4_step(0.0, h, x, ports)
+    np.testing.assert_array_equal(again, step)
 
 
 def test_rcam_constant_density_matches_numpy():
@@ -99,29 +107,103 @@ def test_rcam_constant_density_matches_numpy():
 
     x, u, _ = _states(8, seed=4)
     c = RcamConstants(density_model="constant")
-    xdot, aux = np.empty((8, 14)), np.empty((8, 11))
+    xdot, aux = np.empty((8, 14)), np.empty((8, kr.N_AUX))
     z = np.zeros((8, 3))
     kr.evaluate(x, u, z, z, z, kr.pack(c, 8), xdot, aux)
     assert _rel(xdot, rcam.derivative(x, u, c)) < 1e-12
     np.testing.assert_array_equal(aux[:, 3], 1.225)
     assert np.isnan(aux[:, 10]).all()  # no ISA pressure with the constant density
+    kernel = kr.RcamKernel(c, 8)
+    kernel.outputs(0.0, x, _ports(u, z, z, z))
+    np.testing.assert_array_equal(kernel._work[kr._W_K1:kr._W_K1 + 14, :8].T, xdot)
+
+
+def _stage_at(kernel, n, xs):
+    """The RK4 stage over runs at the states ``xs`` (n, 14), from the step the kernel prepared last."""
+    from fes.kernels import rcam as kr
+
+    w = kernel._work
+    XS = w[kr._W_XS:kr._W_XS + 14]
+    XS[:, :n] = xs.T
+    XD = np.empty_like(XS)
+    args = (w[kr._W_WIND:kr._W_WIND + 9], w[kr._W_CTL:kr._W_CTL + 8])
+    S = w[kr._W_S:kr._W_S + kr.N_STAGE]
+    kr._stage(0, n, XS, w[kr._W_X0:kr._W_X0 + 14], *args, kernel.KT, w[kr._W_BASE:kr._W_BASE + kr.N_BASE], S, XD)
+    kr._stage_fallback(0, n, XS, *args, kernel.K, S, XD)
+    return XD[:, :n].T, S[kr.S_OK, :n].copy()
+
+
+@pytest.mark.parametrize("density", ["isa", "constant"])
+def test_rcam_stage_series_match_the_library(density):
+    """The RK4 stages' evaluation over runs (the attitude, alpha, beta and the ISA pressure by series from the
+    step's values) agrees with the library's evaluation to 1e-12 over the steps it takes them for, and a
+    run whose step is too large for a series is evaluated with the library, to the bit."""
+    from fes.kernels import rcam as kr
+
+    n = 400
+    x, u, rng = _states(n, seed=5)
+    c = RcamConstants(density_model=density)
+    wind, gust, rates = rng.normal(0, 5, (n, 3)), rng.normal(0, 3, (n, 3)), rng.normal(0, 0.02, (n, 3))
+    kernel = kr.RcamKernel(c, n)
+    kernel.outputs(0.0, x, _ports(u, wind, gust, rates))
+    K = kr.pack(c, n)
+
+    def library(xs):
+        xdot = np.empty((n, 14))
+        kr.evaluate(xs, u, wind, gust, rates, K, xdot, np.empty((n, kr.N_AUX)))
+        return xdot
+
+    # steps as RK4's stages take them (a fraction of a 0.01 s step of the derivative), up to far beyond
+    xdot = library(x)
+    for scale in (1e-9, 1e-3, 0.5, 1.0):
+        xs = x + scale * 0.01 * xdot * rng.uniform(0.5, 1.0, (n, 1))
+        got, ok = _stage_at(kernel, n, xs)
+        assert ok.all()
+        assert _rel(got, library(xs)) < 1e-12
+    big = x.copy()
+    big[::3, 6] += 0.05  # a roll angle step too large for the series
+    big[1::3, 1] += 5.0  # a sideslip step of some 3 degrees
+    big[2::3, 11] += 50.0  # 50 m of climb in a stage: too much for the pressure's series (the ISA only)
+    got, ok = _stage_at(kernel, n, big)
+    library_runs = np.arange(n) % 3 < (3 if density == "isa" else 2)
+    np.testing.assert_array_equal(ok == 0.0, library_runs)
+    np.testing.assert_array_equal(got[library_runs], library(big)[library_runs])
+    assert _rel(got, library(big)) < 1e-12
 
 
 def test_rcam_stage_attitude_series_matches_the_library():
     """The RK4 stages' sin and cos of an Euler angle a small step from the step's (the angle-sum identities
-    with a short series) agree with the library's to a few ulp over the range of steps it is used for, and
-    the library's own values are taken beyond it."""
+    with a short series) agree with the library's to a few ulp over the range of steps they are used for."""
     from fes.kernels import rcam as kr
 
     rng = np.random.default_rng(7)
     base = rng.uniform(-np.pi, np.pi, 4000)
     step = rng.uniform(-kr._SMALL_STEP, kr._SMALL_STEP, 4000) * rng.choice([1.0, 1e-3, 1e-9], 4000)
-    angle = base + step
-    for b, a in zip(base, angle):
-        s, c = kr._shifted(np.sin(b), np.cos(b), b, a)
-        assert abs(s - np.sin(a)) <= 4e-16 and abs(c - np.cos(a)) <= 4e-16
-    far = 0.3
-    assert kr._shifted(np.sin(0.1), np.cos(0.1), 0.1, 0.1 + far) == (np.sin(0.1 + far), np.cos(0.1 + far))
+    for b, d in zip(base, step):
+        s, c = kr._shift_series(np.sin(b), np.cos(b), (b + d) - b)
+        assert abs(s - np.sin(b + d)) <= 4e-16 and abs(c - np.cos(b + d)) <= 4e-16
+
+
+def test_rcam_step_gives_a_run_the_same_bits_alone_or_in_a_batch():
+    """The vectorised loops over runs compute a run with the same operations wherever it falls in the batch
+    (inside the vector lanes or in the remainder), so a batch of 37 runs steps each run as it steps alone."""
+    from fes.kernels import rcam as kr
+
+    n = 37
+    x, u, rng = _states(n, seed=9)
+    mass = rng.uniform(1.0e5, 1.5e5, n)
+    wind, gust, rates = rng.normal(0, 5, (n, 3)), rng.normal(0, 3, (n, 3)), rng.normal(0, 0.02, (n, 3))
+    batch = kr.RcamKernel(RcamConstants().at(mass=mass), n).rk4_step(0.0, 0.01, x, _ports(u, wind, gust, rates))
+    for i in (0, 5, 17, 36):
+        one = kr.RcamKernel(RcamConstants().at(mass=mass[i:i + 1]), 1)
+        alone = one.rk4_step(0.0, 0.01, x[i:i + 1], _ports(u[i:i + 1], wind[i:i + 1], gust[i:i + 1],
+                                                            rates[i:i + 1]))
+        np.testing.assert_array_equal(alone[0], batch[i])
+
+
+def test_row_length_keeps_rows_off_the_same_cache_sets():
+    assert [kernels.row_length(n) for n in (1, 8, 9, 512, 2048, 2000)] == [8, 8, 24, 520, 2056, 2008]
+    assert kernels.row_length(16, itemsize=4) == 16 and kernels.row_length(17, itemsize=4) == 48
 
 
 def test_rcam_block_computes_only_the_outputs_read(db, mode):

@@ -411,7 +411,8 @@ def flops_per_run_step(design_cost: dict | None = None) -> dict:
 
     # one evaluation: the model, the ISA pressure and temperature, and the attitude's sin and cos (the RK4
     # stages take those from the step's by a short series: counted as the full calls)
-    ev = (_count_flops(kr._evaluate) + _count_flops(kr._pressure) + _count_flops(kr._temperature)
+    ev = (_count_flops(kr._evaluate) + _count_flops(kr._dynamics) + _count_flops(kr._rotation)
+          + _count_flops(kr._air_velocity) + _count_flops(kr._pressure) + _count_flops(kr._temperature)
           + _count_flops(kr._attitude))
     outputs_extra = _count_flops(kr.outputs)
     rk4_combine = 14 * (2 + 2 + 2 + 6)  # the stage states and the final combination, per state

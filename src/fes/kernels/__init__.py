@@ -71,11 +71,40 @@ def mode() -> str:
     return "numba" if enabled() else "numpy"
 
 
+def row_length(n: int, itemsize: int = 8) -> int:
+    """The row length (items, at least ``n``) of an array with the run index innermost and a row per
+    quantity: an odd number of 64-byte cache lines, so that the rows a kernel streams through together do not
+    fall into the same cache sets (rows a multiple of 4 KiB apart, as 512 or 2,048 runs of float64 make them,
+    evict each other from the level-1 cache: a stage of RCAM ran three times slower)."""
+    per_line = max(64 // itemsize, 1)
+    lines = -(-max(n, 1) // per_line)
+    lines += 1 - lines % 2
+    return lines * per_line
+
+
+#: LLVM's limit on the cost of the runtime checks that let it vectorise a loop over arrays that might overlap
+#: (numba cannot tell it that they do not): the loops over runs of RCAM's stages read and write some hundred
+#: rows, and stay scalar, four times slower, under the default (128). The checks run once per call.
+_LLVM_OPTIONS = ("-vectorize-memory-check-threshold=100000",)
+_llvm_configured = False
+
+
+def _configure_llvm() -> None:
+    global _llvm_configured
+    if not _llvm_configured:
+        import llvmlite.binding as llvm
+
+        for option in _LLVM_OPTIONS:  # an option this LLVM does not know is ignored
+            llvm.set_option("fes", option)
+        _llvm_configured = True
+
+
 def jit(fn=None, *, inline: bool = False):
     """numba's ``njit`` with the on-disk cache, no fast-math (results keep their bits), no GIL release;
     ``inline=True`` inlines a small helper into its callers (numba's ``inline="always"``)."""
     import numba
 
+    _configure_llvm()
     if fn is None:
         return lambda f: jit(f, inline=inline)
     return numba.njit(cache=True, fastmath=False, error_model="numpy", inline="always" if inline else "never")(fn)

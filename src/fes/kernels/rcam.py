@@ -1,16 +1,19 @@
-"""RCAM compiled: the equations of :func:`fes.aircraft.rcam.evaluate` as a loop over runs, and a fused RK4 step.
+"""RCAM compiled: the equations of :func:`fes.aircraft.rcam.evaluate` as loops over runs, and a fused RK4 step.
 
 Every expression below follows :func:`fes.aircraft.rcam.evaluate` term by term and in the same order of
 operations, except that a division by a per-run constant (mass, weight, chord, engine time constant, ...) or
 by a value used several times (the airspeed, cos(theta)) is a multiplication by its reciprocal (a division
-costs some ten multiplications): the two differ by a few ulp, where numpy's and the C library's ``sin``,
-``arctan2``, ``power`` round differently and at those reciprocals (``tests/test_perf_kernels.py`` holds them
-to 1e-12 relative per evaluation). Change both together.
+costs some ten multiplications), and that the RK4 stages take the library's sin, cos, atan2, asin and power
+at their states from the step's by short series (see "the model over runs" below): the two differ by a few
+ulp, where numpy's and the C library's ``sin``, ``arctan2``, ``power`` round differently, at those
+reciprocals and by the series (``tests/test_perf_kernels.py`` holds them to 1e-12 relative per evaluation).
+Change both together.
 
 Constants travel as one table ``K`` of shape (R, N_CONST): R = 1 where every run shares the aircraft, else one
-row per run (:func:`pack`). Inputs are contiguous float64 arrays with the run index first.
+row per run (:func:`pack`), and, for the loops over runs, transposed with a column per run (``KT``). Inputs
+are contiguous float64 arrays with the run index first; the loops over runs keep theirs in a work array with
+the run index last (:data:`N_WORK` rows, :func:`fes.kernels.row_length` columns).
 """
-
 from __future__ import annotations
 
 import math
@@ -18,7 +21,7 @@ import math
 import numpy as np
 
 from ..aircraft import atmosphere as _atm
-from . import jit
+from . import jit, row_length
 
 # -- the constants table ---------------------------------------------------------------------------------------
 
@@ -125,24 +128,10 @@ def _pressure(h):
 # -- the model at one instant -------------------------------------------------------------------------------------
 
 
-#: the largest angle step (rad) over which :func:`_shifted` uses its series: 0.02 rad, 2 rad/s over RK4's
-#: full step of 0.01 s; the series' first omitted terms are then below 1e-18 of the result
+#: the largest angle step (rad) over which the RK4 stages take the attitude's sin and cos by a series
+#: (:func:`_shift_series`): 0.02 rad, 2 rad/s over RK4's full step of 0.01 s; the series' first omitted terms
+#: are then below 1e-18 of the result
 _SMALL_STEP = 0.02
-
-
-@jit(inline=True)
-def _shifted(s, c, base, angle):
-    """``sin(angle), cos(angle)`` from ``s, c`` = ``sin(base), cos(base)``, for the RK4 stages, whose Euler angles
-    differ from the step's by a small ``d``: the angle-sum identities with the series of ``sin d``, ``cos d``
-    to their 7th and 6th powers (the library's functions where ``d`` is not small). Agrees with the library
-    to a few ulp, for a quarter of the cost."""
-    d = angle - base
-    if abs(d) > _SMALL_STEP:
-        return math.sin(angle), math.cos(angle)
-    d2 = d * d
-    sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
-    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
-    return s * cd + c * sd, c * cd - s * sd
 
 
 @jit(inline=True)
@@ -154,72 +143,57 @@ def _attitude(x, trig):
 
 
 @jit(inline=True)
-def _attitude_near(x, base, trig0, trig):
-    """``trig`` (6,) of state ``x`` from ``trig0``, those of the nearby state ``base`` (:func:`_shifted`)."""
-    trig[0], trig[1] = _shifted(trig0[0], trig0[1], base[6], x[6])
-    trig[2], trig[3] = _shifted(trig0[2], trig0[3], base[7], x[7])
-    trig[4], trig[5] = _shifted(trig0[4], trig0[5], base[8], x[8])
+def _rotation(sphi, cphi, sth, cth, spsi, cpsi):
+    """The body-from-NED direction cosines, row-major (9 values), from the Euler angles' sin and cos."""
+    return (cth * cpsi, cth * spsi, -sth,
+            sphi * sth * cpsi - cphi * spsi, sphi * sth * spsi + cphi * cpsi, sphi * cth,
+            cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth)  # fmt: skip
 
 
 @jit(inline=True)
-def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux, trig):
-    """RCAM at state ``x`` (14,) and controls ``ctl`` (8,) of one run: ``xdot`` (14,), and ``aux`` (11,) =
-    alpha, beta, tas, rho, specific force (3), ground velocity north-east-down (3), static pressure (Pa,
-    ISA; NaN with the constant density). ``trig`` (6,) holds sin and cos of the Euler angles of ``x``."""
-    u, v, w = x[0], x[1], x[2]
-    p, q, r = x[3], x[4], x[5]
-    h = x[11]
-
-    sphi, cphi = trig[0], trig[1]
-    sth, cth = trig[2], trig[3]
-    spsi, cpsi = trig[4], trig[5]
-    r00, r01, r02 = cth * cpsi, cth * spsi, -sth
-    r10, r11, r12 = sphi * sth * cpsi - cphi * spsi, sphi * sth * spsi + cphi * cpsi, sphi * cth
-    r20, r21, r22 = cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth
-
-    wn, we, wd = wind[0], wind[1], wind[2]
+def _air_velocity(u, v, w, rot, wn, we, wd, gu, gv, gw):
+    """The body-axis velocity relative to the air (m/s): ground velocity less the wind (NED) and the gust (body)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     ua = u - (r00 * wn + r01 * we + r02 * wd)
     va = v - (r10 * wn + r11 * we + r12 * wd)
     wa = w - (r20 * wn + r21 * we + r22 * wd)
-    ua, va, wa = ua - gust[0], va - gust[1], wa - gust[2]
-    pa, qa, ra = p - rates[0], q - rates[1], r - rates[2]
+    return ua - gu, va - gv, wa - gw
 
-    va_sq = ua * ua + va * va + wa * wa
-    tas = math.sqrt(va_sq)
-    alpha = math.atan2(wa, ua)
-    inv_tas = 1.0 / tas
-    beta = math.asin(min(max(va * inv_tas, -1.0), 1.0))
-    if k[DENSITY_CONSTANT] != 0.0:
-        rho, pressure = k[RHO0], math.nan
-    else:
-        pressure = _pressure(h)
-        rho = _RHO0 * (pressure * _INV_P0) * (_T0 / _temperature(h))
+
+@jit(inline=True)
+def _dynamics(K, run, state, rot, air, ctl):
+    """RCAM's forces, moments and state derivative from the air data of one run: the 14 derivatives, then the
+    force (N, body axes). ``K[run, j]`` is constant ``j``: ``K`` is the table (R, N_CONST) or, for the loops
+    over runs, the transposed one's (N_CONST, n) transpose (the run index then contiguous). ``state`` = u, v,
+    w, p, q, r, the engines' states, sin and cos of phi and theta; ``air`` = the air-relative u and w, the
+    air-relative body rates, the airspeed squared and its reciprocal, alpha, beta, rho; ``ctl`` the controls."""
+    u, v, w, p, q, r, eng1, eng2, sphi, cphi, sth, cth = state
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    ua, wa, pa, qa, ra, va_sq, inv_tas, alpha, beta, rho = air
+    pn0, pn1, pn2, pn3, d_t, d_r, thr1, thr2 = ctl
     qbar = 0.5 * rho * va_sq
 
     side0, side1, side2, side3 = -1.0, -1.0, 1.0, 1.0
-    pn0, pn1, pn2, pn3 = ctl[0], ctl[1], ctl[2], ctl[3]
-    d_t = ctl[4]
-    d_r = ctl[5]
-    w0, w1, w2, w3 = k[SHARE], k[SHARE + 1], k[SHARE + 2], k[SHARE + 3]
+    w0, w1, w2, w3 = K[run, SHARE], K[run, SHARE + 1], K[run, SHARE + 2], K[run, SHARE + 3]
     d_a = w0 * side0 * pn0 + w1 * side1 * pn1 + w2 * side2 * pn2 + w3 * side3 * pn3
 
-    cbar, s_w, l_t = k[CBAR], k[S_W], k[L_T]
+    cbar, s_w, l_t = K[run, CBAR], K[run, S_W], K[run, L_T]
     inv_uw = 1.0 / math.sqrt(ua * ua + wa * wa)
     sa, ca = wa * inv_uw, ua * inv_uw
 
-    if alpha <= k[ALPHA_SW]:
-        cl_wb = k[LIFT_SLOPE] * (alpha - k[ALPHA_L0])
+    if alpha <= K[run, ALPHA_SW]:
+        cl_wb = K[run, LIFT_SLOPE] * (alpha - K[run, ALPHA_L0])
     else:
-        cl_wb = ((k[POST] * alpha + k[POST + 1]) * alpha + k[POST + 2]) * alpha + k[POST + 3]
-    eps = k[DOWNWASH] * (alpha - k[ALPHA_L0])
-    alpha_t = alpha - eps + d_t + k[TAIL_RATE] * qa * l_t * inv_tas
-    cl = cl_wb + k[TAIL_LIFT] * alpha_t
+        cl_wb = ((K[run, POST] * alpha + K[run, POST + 1]) * alpha + K[run, POST + 2]) * alpha + K[run, POST + 3]
+    eps = K[run, DOWNWASH] * (alpha - K[run, ALPHA_L0])
+    alpha_t = alpha - eps + d_t + K[run, TAIL_RATE] * qa * l_t * inv_tas
+    cl = cl_wb + K[run, TAIL_LIFT] * alpha_t
 
-    cd0_, cd1_ = k[PDRAG] * abs(pn0), k[PDRAG + 1] * abs(pn1)
-    cd2_, cd3_ = k[PDRAG + 2] * abs(pn2), k[PDRAG + 3] * abs(pn3)
-    cda = k[CD_ALPHA] * alpha + k[CD_OFFSET]
-    cd = k[CD0] + k[CD_K] * (cda * cda) + (cd0_ + cd1_ + cd2_ + cd3_)
-    cy = k[CY_BETA] * beta + k[CY_RUDDER] * d_r
+    cd0_, cd1_ = K[run, PDRAG] * abs(pn0), K[run, PDRAG + 1] * abs(pn1)
+    cd2_, cd3_ = K[run, PDRAG + 2] * abs(pn2), K[run, PDRAG + 3] * abs(pn3)
+    cda = K[run, CD_ALPHA] * alpha + K[run, CD_OFFSET]
+    cd = K[run, CD0] + K[run, CD_K] * (cda * cda) + (cd0_ + cd1_ + cd2_ + cd3_)
+    cy = K[run, CY_BETA] * beta + K[run, CY_RUDDER] * d_r
 
     fs_x, fs_y, fs_z = -cd * qbar * s_w, cy * qbar * s_w, -cl * qbar * s_w
     fa_x = ca * fs_x - sa * fs_z
@@ -227,32 +201,32 @@ def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux, trig):
     fa_z = sa * fs_x + ca * fs_z
 
     kk = cbar * inv_tas
-    cl_roll = (k[CL_BETA] * beta + kk * (k[DX] * pa + k[DX + 1] * qa + k[DX + 2] * ra)
-               + k[DU] * d_a + k[DU + 1] * d_t + k[DU + 2] * d_r)
-    cm = (k[CM0] + k[CM_ALPHA] * (alpha - eps) + kk * (k[DX + 3] * pa + k[DX + 4] * qa + k[DX + 5] * ra)
-          + k[DU + 3] * d_a + k[DU + 4] * d_t + k[DU + 5] * d_r)
-    cn = (k[CN_BETA] * (1.0 - alpha * k[INV_CNBA]) * beta
-          + kk * (k[DX + 6] * pa + k[DX + 7] * qa + k[DX + 8] * ra)
-          + k[DU + 6] * d_a + k[DU + 7] * d_t + k[DU + 8] * d_r)
-    du00 = k[DU]
+    cl_roll = (K[run, CL_BETA] * beta + kk * (K[run, DX] * pa + K[run, DX + 1] * qa + K[run, DX + 2] * ra)
+               + K[run, DU] * d_a + K[run, DU + 1] * d_t + K[run, DU + 2] * d_r)
+    cm = (K[run, CM0] + K[run, CM_ALPHA] * (alpha - eps) + kk * (K[run, DX + 3] * pa + K[run, DX + 4] * qa + K[run, DX + 5] * ra)
+          + K[run, DU + 3] * d_a + K[run, DU + 4] * d_t + K[run, DU + 5] * d_r)
+    cn = (K[run, CN_BETA] * (1.0 - alpha * K[run, INV_CNBA]) * beta
+          + kk * (K[run, DX + 6] * pa + K[run, DX + 7] * qa + K[run, DX + 8] * ra)
+          + K[run, DU + 6] * d_a + K[run, DU + 7] * d_t + K[run, DU + 8] * d_r)
+    du00 = K[run, DU]
     pcl0, pcl1 = du00 * w0 * side0 * pn0, du00 * w1 * side1 * pn1
     pcl2, pcl3 = du00 * w2 * side2 * pn2, du00 * w3 * side3 * pn3
-    drag_arm = (cd0_ * k[STATION] + cd1_ * k[STATION + 1] + cd2_ * k[STATION + 2] + cd3_ * k[STATION + 3]) * k[INV_CBAR]
-    cn = cn + (k[YAW] * pcl0 + k[YAW + 1] * pcl1 + k[YAW + 2] * pcl2 + k[YAW + 3] * pcl3) + ca * drag_arm
+    drag_arm = (cd0_ * K[run, STATION] + cd1_ * K[run, STATION + 1] + cd2_ * K[run, STATION + 2] + cd3_ * K[run, STATION + 3]) * K[run, INV_CBAR]
+    cn = cn + (K[run, YAW] * pcl0 + K[run, YAW + 1] * pcl1 + K[run, YAW + 2] * pcl2 + K[run, YAW + 3] * pcl3) + ca * drag_arm
     cl_roll = cl_roll - sa * drag_arm
 
     qsc = qbar * s_w * cbar
-    cg0, cg1, cg2 = k[CG], k[CG + 1], k[CG + 2]
-    dxc, dyc, dzc = cg0 - k[AC], cg1 - k[AC + 1], cg2 - k[AC + 2]
+    cg0, cg1, cg2 = K[run, CG], K[run, CG + 1], K[run, CG + 2]
+    dxc, dyc, dzc = cg0 - K[run, AC], cg1 - K[run, AC + 1], cg2 - K[run, AC + 2]
     m_x = cl_roll * qsc + (fa_y * dzc - fa_z * dyc)
     m_y = cm * qsc + (fa_z * dxc - fa_x * dzc)
     m_z = cn * qsc + (fa_x * dyc - fa_y * dxc)
 
-    mass, g = k[MASS], k[G]
-    thrust1 = x[12] * mass * g
-    thrust2 = x[13] * mass * g
-    arm1_y, arm1_z = k[ENG + 1] - cg1, cg2 - k[ENG + 2]
-    arm2_y, arm2_z = k[ENG + 4] - cg1, cg2 - k[ENG + 5]
+    mass, g = K[run, MASS], K[run, G]
+    thrust1 = eng1 * mass * g
+    thrust2 = eng2 * mass * g
+    arm1_y, arm1_z = K[run, ENG + 1] - cg1, cg2 - K[run, ENG + 2]
+    arm2_y, arm2_z = K[run, ENG + 4] - cg1, cg2 - K[run, ENG + 5]
     m_y = m_y + arm1_z * thrust1 + arm2_z * thrust2
     m_z = m_z - arm1_y * thrust1 - arm2_y * thrust2
 
@@ -260,60 +234,102 @@ def _evaluate(x, ctl, wind, gust, rates, k, xdot, aux, trig):
     f_y = fa_y
     f_z = fa_z
 
-    inv_mass = k[INV_MASS]
-    xdot[0] = f_x * inv_mass - g * sth - (q * w - r * v)
-    xdot[1] = f_y * inv_mass + g * cth * sphi - (r * u - p * w)
-    xdot[2] = f_z * inv_mass + g * cth * cphi - (p * v - q * u)
 
-    i_p = k[INERTIA] * p + k[INERTIA + 1] * q + k[INERTIA + 2] * r
-    i_q = k[INERTIA + 3] * p + k[INERTIA + 4] * q + k[INERTIA + 5] * r
-    i_r = k[INERTIA + 6] * p + k[INERTIA + 7] * q + k[INERTIA + 8] * r
+    inv_mass = K[run, INV_MASS]
+    d0 = f_x * inv_mass - g * sth - (q * w - r * v)
+    d1 = f_y * inv_mass + g * cth * sphi - (r * u - p * w)
+    d2 = f_z * inv_mass + g * cth * cphi - (p * v - q * u)
+
+    i_p = K[run, INERTIA] * p + K[run, INERTIA + 1] * q + K[run, INERTIA + 2] * r
+    i_q = K[run, INERTIA + 3] * p + K[run, INERTIA + 4] * q + K[run, INERTIA + 5] * r
+    i_r = K[run, INERTIA + 6] * p + K[run, INERTIA + 7] * q + K[run, INERTIA + 8] * r
     t_x = m_x - (q * i_r - r * i_q)
     t_y = m_y - (r * i_p - p * i_r)
     t_z = m_z - (p * i_q - q * i_p)
-    xdot[3] = k[INV] * t_x + k[INV + 1] * t_y + k[INV + 2] * t_z
-    xdot[4] = k[INV + 3] * t_x + k[INV + 4] * t_y + k[INV + 5] * t_z
-    xdot[5] = k[INV + 6] * t_x + k[INV + 7] * t_y + k[INV + 8] * t_z
+    d3 = K[run, INV] * t_x + K[run, INV + 1] * t_y + K[run, INV + 2] * t_z
+    d4 = K[run, INV + 3] * t_x + K[run, INV + 4] * t_y + K[run, INV + 5] * t_z
+    d5 = K[run, INV + 6] * t_x + K[run, INV + 7] * t_y + K[run, INV + 8] * t_z
 
     inv_cth = 1.0 / cth
-    xdot[6] = p + (q * sphi + r * cphi) * sth * inv_cth
-    xdot[7] = q * cphi - r * sphi
-    xdot[8] = (q * sphi + r * cphi) * inv_cth
+    d6 = p + (q * sphi + r * cphi) * sth * inv_cth
+    d7 = q * cphi - r * sphi
+    d8 = (q * sphi + r * cphi) * inv_cth
 
     v_n = r00 * u + r10 * v + r20 * w
     v_e = r01 * u + r11 * v + r21 * w
     v_d = r02 * u + r12 * v + r22 * w
-    xdot[9] = v_n
-    xdot[10] = v_e
-    xdot[11] = -v_d
+    d9 = v_n
+    d10 = v_e
+    d11 = -v_d
 
-    inv_tau = k[INV_TAU_E]
-    xdot[12] = (ctl[6] - x[12]) * inv_tau
-    xdot[13] = (ctl[7] - x[13]) * inv_tau
+    inv_tau = K[run, INV_TAU_E]
+    d12 = (thr1 - eng1) * inv_tau
+    d13 = (thr2 - eng2) * inv_tau
 
+
+    return d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12, d13, f_x, f_y, f_z
+
+
+@jit(inline=True)
+def _evaluate(x, ctl, wind, gust, rates, K, run, xdot, aux, trig):
+    """RCAM at state ``x`` (14,) and controls ``ctl`` (8,) of one run (constants ``K[run]``): ``xdot`` (14,),
+    and ``aux`` (:data:`N_AUX`,) = alpha, beta, tas, rho, specific force (3), ground velocity north-east-down
+    (3), static pressure (Pa, ISA; NaN with the constant density), the air-relative velocity's u and w (m/s)
+    and sin(beta). ``trig`` (6,) holds sin and cos of the Euler angles of ``x``."""
+    u, v, w = x[0], x[1], x[2]
+    p, q, r = x[3], x[4], x[5]
+    h = x[11]
+    sphi, cphi, sth, cth = trig[0], trig[1], trig[2], trig[3]
+    rot = _rotation(sphi, cphi, sth, cth, trig[4], trig[5])
+    ua, va, wa = _air_velocity(u, v, w, rot, wind[0], wind[1], wind[2], gust[0], gust[1], gust[2])
+    pa, qa, ra = p - rates[0], q - rates[1], r - rates[2]
+
+    va_sq = ua * ua + va * va + wa * wa
+    tas = math.sqrt(va_sq)
+    alpha = math.atan2(wa, ua)
+    inv_tas = 1.0 / tas
+    s_beta = min(max(va * inv_tas, -1.0), 1.0)
+    beta = math.asin(s_beta)
+    if K[run, DENSITY_CONSTANT] != 0.0:
+        rho, pressure = K[run, RHO0], math.nan
+    else:
+        pressure = _pressure(h)
+        rho = _RHO0 * (pressure * _INV_P0) * (_T0 / _temperature(h))
+    d = _dynamics(K, run, (u, v, w, p, q, r, x[12], x[13], sphi, cphi, sth, cth), rot,
+                  (ua, wa, pa, qa, ra, va_sq, inv_tas, alpha, beta, rho),
+                  (ctl[0], ctl[1], ctl[2], ctl[3], ctl[4], ctl[5], ctl[6], ctl[7]))
+    for j in range(14):
+        xdot[j] = d[j]
     aux[0] = alpha
     aux[1] = beta
     aux[2] = tas
     aux[3] = rho
-    inv_mg = k[INV_WEIGHT]
-    aux[4] = f_x * inv_mg
-    aux[5] = f_y * inv_mg
-    aux[6] = f_z * inv_mg
-    aux[7] = v_n
-    aux[8] = v_e
-    aux[9] = v_d
+    inv_mg = K[run, INV_WEIGHT]
+    aux[4] = d[14] * inv_mg
+    aux[5] = d[15] * inv_mg
+    aux[6] = d[16] * inv_mg
+    aux[7] = d[9]
+    aux[8] = d[10]
+    aux[9] = -d[11]
     aux[10] = pressure
+    aux[11] = ua
+    aux[12] = wa
+    aux[13] = s_beta
+
+
+#: width of :func:`_evaluate`'s ``aux``
+N_AUX = 14
 
 
 @jit
 def evaluate(x, controls, wind, gust, rates, K, xdot, aux):
     """:func:`_evaluate` for every run: ``x`` (n, 14), ``controls`` (n, 8), winds (n, 3), ``K`` (R, N_CONST);
-    writes ``xdot`` (n, 14) and ``aux`` (n, 11)."""
+    writes ``xdot`` (n, 14) and ``aux`` (n, :data:`N_AUX`)."""
     shared = K.shape[0] == 1
     trig = np.empty(6)
     for i in range(x.shape[0]):
         _attitude(x[i], trig)
-        _evaluate(x[i], controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux[i], trig)
+        _evaluate(x[i], controls[i], wind[i], gust[i], rates[i], K, 0 if shared else i, xdot[i], aux[i], trig)
 
 
 #: rows of :func:`outputs`' result after the 14 states
@@ -323,84 +339,246 @@ _CAS, _MACH, _GAMMA_ROW, _TRACK, _GROUND_SPEED = (14 + AIR_DATA_ROWS.index(n) fo
 
 
 @jit
-def outputs(x, controls, wind, gust, rates, K, rows, out, xdot, trig):
-    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of`: ``out`` (25, n) = the 14 states, then
-    :data:`AIR_DATA_ROWS`, the rows where ``rows`` (25,) is true (the others are left as they are: the air data
-    and flight path cost some ten library calls, for signals a scenario may not read); ``xdot`` (n, 14) the
-    derivative at ``x`` (RK4's first stage) and ``trig`` (n, 6) sin and cos of its Euler angles."""
-    shared = K.shape[0] == 1
-    aux = np.empty(11)
+def outputs(n, x, rows, out, work):
+    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state ``x`` (n, 14) that :func:`prepare` has
+    evaluated into ``work``: ``out`` (25, n) = the 14 states, then :data:`AIR_DATA_ROWS`, the rows where ``rows``
+    (25,) is true (the others are left as they are: the calibrated airspeed and the flight path cost some six
+    library calls, for signals a scenario may not read)."""
+    S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
     want_cas, want_mach = rows[_CAS], rows[_MACH]
     want_path = rows[_GAMMA_ROW] or rows[_TRACK] or rows[_GROUND_SPEED]
-    for i in range(x.shape[0]):
+    for i in range(n):
         xi = x[i]
-        _attitude(xi, trig[i])
-        _evaluate(xi, controls[i], wind[i], gust[i], rates[i], K[0] if shared else K[i], xdot[i], aux, trig[i])
         for j in range(14):
             out[j, i] = xi[j]
         h = xi[11]
-        tas = aux[2]
-        out[14, i] = aux[0]
-        out[15, i] = aux[1]
+        tas = S[S_TAS, i]
+        out[14, i] = S[S_ALPHA, i]
+        out[15, i] = S[S_BETA, i]
         out[16, i] = tas
         if want_cas or want_mach:
             temp = _temperature(h)
             a = math.sqrt(_GAMMA * _R_AIR * temp)
             m = tas / a
             if want_cas:
-                pressure = _pressure(h) if math.isnan(aux[10]) else aux[10]  # NaN: constant density
+                pressure = _pressure(h) if math.isnan(B[B_P, i]) else B[B_P, i]  # NaN: constant density
                 qc = pressure * math.expm1(_K_QC * math.log1p(_HALF_GM1 * (m * m)))
                 out[17, i] = _A0 * math.sqrt(_TWO_GM1 * math.expm1(_K_CAS * math.log1p(qc / _P0)))
             out[18, i] = tas / a
-        out[19, i] = aux[4]
-        out[20, i] = aux[5]
-        out[21, i] = -aux[6]
+        out[19, i] = S[S_NX, i]
+        out[20, i] = S[S_NY, i]
+        out[21, i] = -S[S_NZ, i]
         if want_path:
-            vn, ve, vd = aux[7], aux[8], aux[9]
+            vn, ve, vd = K1[9, i], K1[10, i], -K1[11, i]
             horizontal = math.hypot(vn, ve)
             out[22, i] = math.atan2(-vd, horizontal)
             out[23, i] = math.atan2(ve, vn)
             out[24, i] = math.sqrt(horizontal * horizontal + vd * vd)
 
 
+# -- the model over runs: the step's evaluation and the RK4 stages -----------------------------------------------
+#
+# A step evaluates the model at its state with the library's sin, cos, atan2, asin and power (:func:`prepare`,
+# which keeps those values, ``base``); inside the step the state moves little, so the RK4 stages take them
+# from the step's by short series: the attitude's sin and cos by the angle sums (:func:`_shift_series`),
+# alpha by atan2's difference formula, beta by asin's, the ISA pressure by the binomial series of its power
+# law. With no library call left, an evaluation is two loops over runs that the compiler vectorises (the run
+# index innermost: states, inputs and constants transposed into rows, KT (N_CONST, m)). A run whose step is too
+# large for a series (a flag per run) is evaluated again with the library, on its own (:func:`_stage_fallback`).
+# The same loops evaluate the step's own state, from which the series start with zero steps and give the
+# library's values exactly.
+
+#: the largest alpha and beta steps (rad) and ISA temperature ratio step over which the stages use series:
+#: their first omitted terms are then below 1e-20
+_SMALL_AIR = 0.02
+_SMALL_TEMP = 1.0e-4
+_E = _EXPONENT
+_BINOMIAL = (_E, _E * (_E - 1.0) / 2.0, _E * (_E - 1.0) * (_E - 2.0) / 6.0,
+             _E * (_E - 1.0) * (_E - 2.0) * (_E - 3.0) / 24.0)  # fmt: skip
+#: rows of a stage's scratch ``S`` (N_STAGE, m) between its two loops, and its results
+N_STAGE = 19
+(S_SPHI, S_CPHI, S_STH, S_CTH, S_SPSI, S_CPSI, S_UA, S_WA, S_VSQ, S_INV_TAS, S_ALPHA, S_BETA, S_RHO, S_OK,
+ S_TAS, S_NX, S_NY, S_NZ, _S_SPARE) = range(N_STAGE)  # fmt: skip
+#: rows of the step's base values (N_BASE, m): sin and cos of phi, theta, psi, then alpha, the air-relative u
+#: and w, sin and cos of beta, beta, the ISA pressure (Pa; NaN with the constant density) and temperature (K)
+N_BASE = 14
+B_ALPHA, B_UA, B_WA, B_SB, B_CB, B_BETA, B_P, B_T = range(6, 14)
+#: rows of the work array (N_WORK, m) a kernel keeps from one call to the next: the step's state, a stage's
+#: state, the four derivatives, the winds (wind, gust, rates), the controls, a stage's scratch, the base
+_W_X0, _W_XS, _W_K1, _W_K2, _W_K3, _W_K4 = (0, 14, 28, 42, 56, 70)
+_W_WIND, _W_CTL, _W_S = 84, 93, 101
+_W_BASE = _W_S + N_STAGE
+N_WORK = _W_BASE + N_BASE
+
+
+@jit(inline=True)
+def _shift_series(s, c, d):
+    """``sin(b + d), cos(b + d)`` from ``s, c`` = ``sin b, cos b`` by the angle sums, with the series of ``sin d``
+    and ``cos d`` to their 7th and 6th powers (for ``|d|`` up to :data:`_SMALL_STEP`)."""
+    d2 = d * d
+    sd = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))))
+    cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)))
+    return s * cd + c * sd, c * cd - s * sd
+
+
 @jit
-def rk4_step(x, controls, wind, gust, rates, K, h, k1, trig, have_k1, x_next):
-    """One classic RK4 step of RCAM with the inputs held, as the engine's RK4 computes it element by element:
-    ``x_next = x + h/6 (k1 + 2 (k2 + k3) + k4)``. ``k1`` (n, 14) is the derivative at ``x`` and ``trig``
-    (n, 6) the sin and cos of its Euler angles where ``have_k1`` (from :func:`outputs`), else scratch it
-    computes. The stages take their attitude's sin and cos from ``trig`` (:func:`_shifted`)."""
+def _stage(lo, hi, XS, X0, W, CT, KT, base, S, XD):
+    """The derivative ``XD`` (14, m) at the stage states ``XS`` (14, m) of the step from ``X0`` (14, m), winds
+    ``W`` (9, m), controls ``CT`` (8, m), constants ``KT`` (N_CONST, m), by the series from ``base``, for the
+    columns (runs) ``lo`` to ``hi``; the air data in ``S``. The runs where a series does not hold are marked
+    in ``S[S_OK]`` (0.0) and left to :func:`_stage_fallback`."""
+    u_, v_, w_, phi_, th_, psi_, h_ = XS[0], XS[1], XS[2], XS[6], XS[7], XS[8], XS[11]
+    phi0, th0, psi0, h0_ = X0[6], X0[7], X0[8], X0[11]
+    wn_, we_, wd_, gu_, gv_, gw_ = W[0], W[1], W[2], W[3], W[4], W[5]
+    bsphi, bcphi, bsth, bcth, bspsi, bcpsi = base[0], base[1], base[2], base[3], base[4], base[5]
+    balpha, bua, bwa, bsb, bcb, bbeta, bp, bt = (base[B_ALPHA], base[B_UA], base[B_WA], base[B_SB], base[B_CB],
+                                                 base[B_BETA], base[B_P], base[B_T])  # fmt: skip
+    const_, rho0_ = KT[DENSITY_CONSTANT], KT[RHO0]
+    o_sphi, o_cphi, o_sth, o_cth, o_spsi, o_cpsi = S[0], S[1], S[2], S[3], S[4], S[5]
+    o_ua, o_wa, o_vsq, o_itas, o_alpha, o_beta, o_rho, o_ok = S[6], S[7], S[8], S[9], S[10], S[11], S[12], S[13]
+    o_tas = S[S_TAS]
+    c1, c2, c3, c4 = _BINOMIAL
+    for i in range(lo, hi):
+        d_phi, d_th, d_psi = phi_[i] - phi0[i], th_[i] - th0[i], psi_[i] - psi0[i]
+        sphi, cphi = _shift_series(bsphi[i], bcphi[i], d_phi)
+        sth, cth = _shift_series(bsth[i], bcth[i], d_th)
+        spsi, cpsi = _shift_series(bspsi[i], bcpsi[i], d_psi)
+        rot = _rotation(sphi, cphi, sth, cth, spsi, cpsi)
+        ua, va, wa = _air_velocity(u_[i], v_[i], w_[i], rot, wn_[i], we_[i], wd_[i], gu_[i], gv_[i], gw_[i])
+        va_sq = ua * ua + va * va + wa * wa
+        tas = math.sqrt(va_sq)
+        inv_tas = 1.0 / tas
+        ua0, wa0 = bua[i], bwa[i]  # alpha - alpha0 = atan(t)
+        den = ua0 * ua + wa0 * wa
+        t = (ua0 * wa - wa0 * ua) / den
+        t2 = t * t
+        alpha = balpha[i] + t * (1.0 - t2 * (1.0 / 3.0 - t2 * (0.2 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0)))))
+        sb = min(max(va * inv_tas, -1.0), 1.0)  # beta - beta0 = asin(d)
+        d = sb * bcb[i] - bsb[i] * math.sqrt(1.0 - sb * sb)
+        d2 = d * d
+        beta = bbeta[i] + d * (1.0 + d2 * (1.0 / 6.0 + d2 * (3.0 / 40.0 + d2 * (5.0 / 112.0 + d2 * (35.0 / 1152.0)))))
+        h = h_[i]
+        e = _LAPSE * (h - h0_[i]) / bt[i]  # T(h) / T(h0) - 1
+        pressure = bp[i] * (1.0 + e * (c1 + e * (c2 + e * (c3 + e * c4))))
+        rho_isa = _RHO0 * (pressure * _INV_P0) * (_T0 / (_T0 + _LAPSE * h))
+        constant = const_[i] != 0.0
+        rho_c = rho0_[i]  # loaded either way: a select, not a branch, so that the loop vectorises
+        rho = rho_c if constant else rho_isa
+        ok_isa = constant | ((abs(e) <= _SMALL_TEMP) & (h < _H_TROP) & (h0_[i] < _H_TROP))
+        ok = ((abs(d_phi) <= _SMALL_STEP) & (abs(d_th) <= _SMALL_STEP) & (abs(d_psi) <= _SMALL_STEP)
+              & (abs(t) <= _SMALL_AIR) & (den > 0.0) & (ua0 > 0.0) & (abs(d) <= _SMALL_AIR) & ok_isa)
+        o_sphi[i], o_cphi[i], o_sth[i], o_cth[i], o_spsi[i], o_cpsi[i] = sphi, cphi, sth, cth, spsi, cpsi
+        o_ua[i], o_wa[i], o_vsq[i], o_itas[i], o_tas[i] = ua, wa, va_sq, inv_tas, tas
+        o_alpha[i], o_beta[i], o_rho[i] = alpha, beta, rho
+        o_ok[i] = 1.0 if ok else 0.0
+    _stage_dynamics(lo, hi, XS, W, CT, KT, S, XD)
+
+
+@jit
+def _stage_dynamics(lo, hi, XS, W, CT, KT, S, XD):
+    """The second loop of :func:`_stage`: :func:`_dynamics` from the stage's air data in ``S``; the load
+    factors into ``S`` too."""
+    u_, v_, w_, p_, q_, r_, e1_, e2_ = XS[0], XS[1], XS[2], XS[3], XS[4], XS[5], XS[12], XS[13]
+    pr_, qr_, rr_ = W[6], W[7], W[8]
+    c0, c1, c2, c3, c4, c5, c6, c7 = CT[0], CT[1], CT[2], CT[3], CT[4], CT[5], CT[6], CT[7]
+    sphi_, cphi_, sth_, cth_, spsi_, cpsi_ = S[0], S[1], S[2], S[3], S[4], S[5]
+    ua_, wa_, vsq_, itas_, alpha_, beta_, rho_ = S[6], S[7], S[8], S[9], S[10], S[11], S[12]
+    nx_, ny_, nz_, inv_mg_ = S[S_NX], S[S_NY], S[S_NZ], KT[INV_WEIGHT]
+    d0, d1, d2, d3, d4, d5, d6 = XD[0], XD[1], XD[2], XD[3], XD[4], XD[5], XD[6]
+    d7, d8, d9, d10, d11, d12, d13 = XD[7], XD[8], XD[9], XD[10], XD[11], XD[12], XD[13]
+    KF = KT.T
+    for i in range(lo, hi):
+        sphi, cphi, sth, cth = sphi_[i], cphi_[i], sth_[i], cth_[i]
+        rot = _rotation(sphi, cphi, sth, cth, spsi_[i], cpsi_[i])
+        p, q, r = p_[i], q_[i], r_[i]
+        d = _dynamics(KF, i, (u_[i], v_[i], w_[i], p, q, r, e1_[i], e2_[i], sphi, cphi, sth, cth), rot,
+                      (ua_[i], wa_[i], p - pr_[i], q - qr_[i], r - rr_[i], vsq_[i], itas_[i], alpha_[i], beta_[i],
+                       rho_[i]), (c0[i], c1[i], c2[i], c3[i], c4[i], c5[i], c6[i], c7[i]))
+        d0[i], d1[i], d2[i], d3[i], d4[i], d5[i], d6[i] = d[0], d[1], d[2], d[3], d[4], d[5], d[6]
+        d7[i], d8[i], d9[i], d10[i], d11[i], d12[i], d13[i] = d[7], d[8], d[9], d[10], d[11], d[12], d[13]
+        inv_mg = inv_mg_[i]
+        nx_[i], ny_[i], nz_[i] = d[14] * inv_mg, d[15] * inv_mg, d[16] * inv_mg
+
+
+@jit
+def _stage_fallback(lo, hi, XS, W, CT, K, S, XD):
+    """The runs of a stage that :func:`_stage` marked: :func:`_evaluate` with the library's functions."""
     shared = K.shape[0] == 1
-    n = x.shape[0]
-    aux = np.empty(11)
-    xs = np.empty(14)
-    k2 = np.empty(14)
-    k3 = np.empty(14)
-    k4 = np.empty(14)
-    ts = np.empty(6)
+    xs, ctl, wind, gust, rates = np.empty(14), np.empty(8), np.empty(3), np.empty(3), np.empty(3)
+    trig, aux, xdot = np.empty(6), np.empty(N_AUX), np.empty(14)
+    ok = S[S_OK]
+    for i in range(lo, hi):
+        if ok[i] != 0.0:
+            continue
+        for j in range(14):
+            xs[j] = XS[j, i]
+        for j in range(8):
+            ctl[j] = CT[j, i]
+        for j in range(3):
+            wind[j], gust[j], rates[j] = W[j, i], W[3 + j, i], W[6 + j, i]
+        _attitude(xs, trig)
+        _evaluate(xs, ctl, wind, gust, rates, K, 0 if shared else i, xdot, aux, trig)
+        for j in range(14):
+            XD[j, i] = xdot[j]
+        S[S_ALPHA, i], S[S_BETA, i], S[S_TAS, i], S[S_RHO, i] = aux[0], aux[1], aux[2], aux[3]
+        S[S_NX, i], S[S_NY, i], S[S_NZ, i] = aux[4], aux[5], aux[6]
+
+
+@jit
+def prepare(n, x, wind, gust, rates, K, KT, work):
+    """A step's evaluation at its state ``x`` (n, 14) with winds (n, 3) and the controls in ``work``'s rows
+    (:data:`N_WORK`, m): the state and winds transposed into ``work``, the library's values there (``base``),
+    and the derivative (RCAM's first RK4 stage) and air data at ``x``, for :func:`outputs` and
+    :func:`rk4_step`."""
+    X0, W, CT = work[_W_X0:_W_X0 + 14], work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8]
+    S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
+    shared = K.shape[0] == 1
+    for i in range(n):
+        xi = x[i]
+        for j in range(14):
+            X0[j, i] = xi[j]
+        for j in range(3):
+            W[j, i], W[3 + j, i], W[6 + j, i] = wind[i, j], gust[i, j], rates[i, j]
+        sphi, cphi = math.sin(xi[6]), math.cos(xi[6])
+        sth, cth = math.sin(xi[7]), math.cos(xi[7])
+        spsi, cpsi = math.sin(xi[8]), math.cos(xi[8])
+        rot = _rotation(sphi, cphi, sth, cth, spsi, cpsi)
+        ua, va, wa = _air_velocity(xi[0], xi[1], xi[2], rot, wind[i, 0], wind[i, 1], wind[i, 2], gust[i, 0],
+                                   gust[i, 1], gust[i, 2])
+        inv_tas = 1.0 / math.sqrt(ua * ua + va * va + wa * wa)
+        s_beta = min(max(va * inv_tas, -1.0), 1.0)
+        B[0, i], B[1, i], B[2, i], B[3, i], B[4, i], B[5, i] = sphi, cphi, sth, cth, spsi, cpsi
+        B[B_ALPHA, i] = math.atan2(wa, ua)
+        B[B_UA, i], B[B_WA, i] = ua, wa
+        B[B_SB, i], B[B_CB, i], B[B_BETA, i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), math.asin(s_beta)
+        h = xi[11]
+        B[B_P, i] = math.nan if K[0 if shared else i, DENSITY_CONSTANT] != 0.0 else _pressure(h)
+        B[B_T, i] = _temperature(h)
+    _stage(0, n, X0, X0, W, CT, KT, B, S, K1)
+    _stage_fallback(0, n, X0, W, CT, K, S, K1)
+
+
+@jit
+def rk4_step(n, K, KT, h, x_next, work):
+    """One classic RK4 step of RCAM with the inputs held, from the step :func:`prepare` left in ``work``:
+    ``x_next`` (n, 14) = ``x + h/6 (k1 + 2 (k2 + k3) + k4)``, the stages by :func:`_stage`."""
+    X0, XS = work[_W_X0:_W_X0 + 14], work[_W_XS:_W_XS + 14]
+    K1, K2, K3, K4 = (work[_W_K1:_W_K1 + 14], work[_W_K2:_W_K2 + 14], work[_W_K3:_W_K3 + 14],
+                      work[_W_K4:_W_K4 + 14])  # fmt: skip
+    W, CT, S = work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8], work[_W_S:_W_S + N_STAGE]
+    B = work[_W_BASE:_W_BASE + N_BASE]
     half = 0.5 * h
+    for dk, step, kout in ((K1, half, K2), (K2, half, K3), (K3, h, K4)):
+        for j in range(14):
+            xs, x0, dj = XS[j], X0[j], dk[j]
+            for i in range(n):
+                xs[i] = x0[i] + step * dj[i]
+        _stage(0, n, XS, X0, W, CT, KT, B, S, kout)
+        _stage_fallback(0, n, XS, W, CT, K, S, kout)
     sixth = h / 6.0
     for i in range(n):
-        xi, ci, wi, gi, ri = x[i], controls[i], wind[i], gust[i], rates[i]
-        ki = K[0] if shared else K[i]
-        d1, t0 = k1[i], trig[i]
-        if not have_k1:
-            _attitude(xi, t0)
-            _evaluate(xi, ci, wi, gi, ri, ki, d1, aux, t0)
         for j in range(14):
-            xs[j] = xi[j] + half * d1[j]
-        _attitude_near(xs, xi, t0, ts)
-        _evaluate(xs, ci, wi, gi, ri, ki, k2, aux, ts)
-        for j in range(14):
-            xs[j] = xi[j] + half * k2[j]
-        _attitude_near(xs, xi, t0, ts)
-        _evaluate(xs, ci, wi, gi, ri, ki, k3, aux, ts)
-        for j in range(14):
-            xs[j] = xi[j] + h * k3[j]
-        _attitude_near(xs, xi, t0, ts)
-        _evaluate(xs, ci, wi, gi, ri, ki, k4, aux, ts)
-        xn = x_next[i]
-        for j in range(14):
-            xn[j] = xi[j] + sixth * (d1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
+            x_next[i, j] = X0[j, i] + sixth * (K1[j, i] + 2.0 * (K2[j, i] + K3[j, i]) + K4[j, i])
 
 
 # -- the block's side -------------------------------------------------------------------------------------------
@@ -412,14 +590,20 @@ _STATE_PORTS = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "e
 class RcamKernel:
     """What :class:`fes.aircraft.rcam.RcamBlock` calls on the compiled path: outputs, derivative, RK4 step.
 
-    The output call of a major step evaluates the model at ``x_k`` anyway; its derivative is kept for the
-    RK4 step of the same step (the first stage) when that step sees the same time, state buffer and input
-    arrays (the engine never writes into an array it handed out).
+    The output call of a major step evaluates the model at ``x_k`` anyway (:func:`prepare`); what it leaves in
+    the work array (the derivative, the library's values the stages start from, the transposed inputs) serves
+    the RK4 step of the same step when that step sees the same time, state buffer and input arrays (the engine
+    never writes into an array it handed out).
     """
 
     def __init__(self, constants, n_runs: int):
         self.n = n_runs
         self.K = pack(constants, n_runs)
+        m = row_length(n_runs)
+        self.KT = np.zeros((N_CONST, m))  # a column per run
+        self.KT[:, :n_runs] = np.broadcast_to(self.K, (n_runs, N_CONST)).T
+        #: the step's state, winds, controls, base values and stages (:data:`N_WORK`), the run index innermost
+        self._work = np.zeros((N_WORK, m))
         self._zeros3 = np.zeros((n_runs, 3))
         self._memo = None
         self.select(None)
@@ -431,48 +615,48 @@ class RcamKernel:
         self._rows = np.array([ports is None or name in ports for name in names])
         self._names = [(j, name) for j, name in enumerate(names) if self._rows[j]]
 
-    def _inputs(self, u):
-        n = self.n
-        controls = np.empty((n, 8))
-        for j, name in enumerate(_CONTROL_PORTS):
-            controls[:, j] = u[name]
+    def _winds(self, u):
         winds = []
         for name in ("wind", "gust", "gust_rates"):
             w = u.get(name)
             winds.append(self._zeros3 if w is None else np.ascontiguousarray(w, dtype=float))
-        return controls, winds
+        return winds
+
+    def _prepare(self, x, u) -> None:
+        """The step at ``x``, inputs ``u`` into the work array (:func:`prepare`)."""
+        n, ctl = self.n, self._work[_W_CTL:_W_CTL + 8]
+        for j, name in enumerate(_CONTROL_PORTS):
+            ctl[j, :n] = u[name]
+        wind, gust, rates = self._winds(u)
+        prepare(n, np.ascontiguousarray(x, dtype=float), wind, gust, rates, self.K, self.KT, self._work)
 
     @staticmethod
     def _key(t, x, u):
         return (t, x.__array_interface__["data"][0], x.shape, x.strides, tuple(id(v) for v in u.values()))
 
     def outputs(self, t, x, u) -> dict:
-        xc = np.ascontiguousarray(x, dtype=float)
-        controls, (wind, gust, rates) = self._inputs(u)
+        self._prepare(x, u)
         out = np.empty((25, self.n))
-        k1 = np.empty((self.n, 14))
-        trig = np.empty((self.n, 6))
-        outputs(xc, controls, wind, gust, rates, self.K, self._rows, out, k1, trig)
+        outputs(self.n, np.ascontiguousarray(x, dtype=float), self._rows, out, self._work)
         # keep the inputs alive with the key, so their ids cannot be reused by other arrays meanwhile
-        self._memo = (self._key(t, x, u), k1, trig, (controls, wind, gust, rates), tuple(u.values()), x)
+        self._memo = (self._key(t, x, u), tuple(u.values()), x)
         return {name: out[j] for j, name in self._names}
 
     def derivative(self, x, u) -> np.ndarray:
-        xc = np.ascontiguousarray(x, dtype=float)
-        controls, (wind, gust, rates) = self._inputs(u)
-        xdot = np.empty((self.n, 14))
-        evaluate(xc, controls, wind, gust, rates, self.K, xdot, np.empty((self.n, 11)))
+        n = self.n
+        controls = np.empty((n, 8))
+        for j, name in enumerate(_CONTROL_PORTS):
+            controls[:, j] = u[name]
+        wind, gust, rates = self._winds(u)
+        xdot = np.empty((n, 14))
+        evaluate(np.ascontiguousarray(x, dtype=float), controls, wind, gust, rates, self.K, xdot,
+                 np.empty((n, N_AUX)))
         return xdot
 
     def rk4_step(self, t, h, x, u) -> np.ndarray:
         memo, self._memo = self._memo, None
-        have = memo is not None and memo[0] == self._key(t, x, u)
-        if have:  # the inputs of the output call, gathered then
-            k1, trig, (controls, wind, gust, rates) = memo[1:4]
-        else:
-            k1, trig = np.empty((self.n, 14)), np.empty((self.n, 6))
-            controls, (wind, gust, rates) = self._inputs(u)
-        xc = np.ascontiguousarray(x, dtype=float)
+        if memo is None or memo[0] != self._key(t, x, u):  # else the output call prepared this very step
+            self._prepare(x, u)
         x_next = np.empty((self.n, 14))
-        rk4_step(xc, controls, wind, gust, rates, self.K, float(h), k1, trig, have, x_next)
+        rk4_step(self.n, self.K, self.KT, float(h), x_next, self._work)
         return x_next
