@@ -28,6 +28,14 @@ Results
     kernels agree with numpy to about 1e-13 relative on one evaluation, and a closed-loop run to far better
     than 1e-9 over seconds of flight. The random draws are the same bits on both paths.
 
+Vectorisation
+    Where a kernel's loop over runs is long and simple enough (RCAM's RK4 stages, :mod:`.rcam`), its arrays
+    keep the run index innermost, rows of :func:`row_length`, and LLVM vectorises it; numba cannot promise
+    LLVM that two arrays do not overlap, so LLVM checks at run time, and FES raises LLVM's limit on those
+    checks' cost (:data:`_LLVM_OPTIONS`, set once for the process before any kernel compiles: it lets other
+    numba code in the process vectorise more loops too, never changing a result). The vector lanes compute
+    exactly what the scalar loop computes, so a run keeps its bits wherever it falls in a batch.
+
 JIT cache
     The kernels are compiled on first use and cached on disk (``cache=True``): numba writes the cache in a
     ``__pycache__`` folder beside this package, or, where that is not writable (a wheel installed into a
