@@ -203,7 +203,8 @@ def _dynamics(K, run, state, rot, air, ctl):
     kk = cbar * inv_tas
     cl_roll = (K[run, CL_BETA] * beta + kk * (K[run, DX] * pa + K[run, DX + 1] * qa + K[run, DX + 2] * ra)
                + K[run, DU] * d_a + K[run, DU + 1] * d_t + K[run, DU + 2] * d_r)
-    cm = (K[run, CM0] + K[run, CM_ALPHA] * (alpha - eps) + kk * (K[run, DX + 3] * pa + K[run, DX + 4] * qa + K[run, DX + 5] * ra)
+    cm = (K[run, CM0] + K[run, CM_ALPHA] * (alpha - eps)
+          + kk * (K[run, DX + 3] * pa + K[run, DX + 4] * qa + K[run, DX + 5] * ra)
           + K[run, DU + 3] * d_a + K[run, DU + 4] * d_t + K[run, DU + 5] * d_r)
     cn = (K[run, CN_BETA] * (1.0 - alpha * K[run, INV_CNBA]) * beta
           + kk * (K[run, DX + 6] * pa + K[run, DX + 7] * qa + K[run, DX + 8] * ra)
@@ -211,8 +212,10 @@ def _dynamics(K, run, state, rot, air, ctl):
     du00 = K[run, DU]
     pcl0, pcl1 = du00 * w0 * side0 * pn0, du00 * w1 * side1 * pn1
     pcl2, pcl3 = du00 * w2 * side2 * pn2, du00 * w3 * side3 * pn3
-    drag_arm = (cd0_ * K[run, STATION] + cd1_ * K[run, STATION + 1] + cd2_ * K[run, STATION + 2] + cd3_ * K[run, STATION + 3]) * K[run, INV_CBAR]
-    cn = cn + (K[run, YAW] * pcl0 + K[run, YAW + 1] * pcl1 + K[run, YAW + 2] * pcl2 + K[run, YAW + 3] * pcl3) + ca * drag_arm
+    drag_arm = (cd0_ * K[run, STATION] + cd1_ * K[run, STATION + 1] + cd2_ * K[run, STATION + 2]
+                + cd3_ * K[run, STATION + 3]) * K[run, INV_CBAR]
+    cn = cn + (K[run, YAW] * pcl0 + K[run, YAW + 1] * pcl1 + K[run, YAW + 2] * pcl2
+               + K[run, YAW + 3] * pcl3) + ca * drag_arm
     cl_roll = cl_roll - sa * drag_arm
 
     qsc = qbar * s_w * cbar
@@ -233,7 +236,6 @@ def _dynamics(K, run, state, rot, air, ctl):
     f_x = fa_x + thrust1 + thrust2
     f_y = fa_y
     f_z = fa_z
-
 
     inv_mass = K[run, INV_MASS]
     d0 = f_x * inv_mass - g * sth - (q * w - r * v)
@@ -265,8 +267,6 @@ def _dynamics(K, run, state, rot, air, ctl):
     inv_tau = K[run, INV_TAU_E]
     d12 = (thr1 - eng1) * inv_tau
     d13 = (thr2 - eng2) * inv_tau
-
-
     return d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12, d13, f_x, f_y, f_z
 
 
