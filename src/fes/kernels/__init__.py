@@ -92,7 +92,9 @@ def row_length(n: int, itemsize: int = 8) -> int:
 
 #: LLVM's limit on the cost of the runtime checks that let it vectorise a loop over arrays that might overlap
 #: (numba cannot tell it that they do not): the loops over runs of RCAM's stages read and write some hundred
-#: rows, and stay scalar, four times slower, under the default (128). The checks run once per call.
+#: rows, and stay scalar, four times slower, under the default (128). The checks run once per call (a micro-
+#: second or two, why the loops run over whole batches). LLVM 15 and later (numba 0.61 and later, hence the
+#: lower bound); numba 0.59 and 0.60 (LLVM 14) give the same results with these loops scalar.
 _LLVM_OPTIONS = ("-vectorize-memory-check-threshold=100000",)
 _llvm_configured = False
 
