@@ -56,8 +56,9 @@ def register(sub) -> None:
                        "reused, an interrupted one completed.")
     add_design_arguments(p)
     p.add_argument("--campaign", default=None, metavar="NAME", help="campaign record (default: the assessment campaign)")
-    p.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default: one per core)")
-    p.add_argument("--serial", action="store_true", help="simulate in this process")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes, for the simulation and for drawing the report (default: one per core)")
+    p.add_argument("--serial", action="store_true", help="simulate and draw the report in this process")
     p.add_argument("-o", "--output", default="fes-report", metavar="DIR", help="folder to write (default fes-report)")
     add_db_option(p)
     p.add_argument("--plugin", action="append", default=[], metavar="MODULE|FILE.py",
@@ -119,7 +120,7 @@ def _benchmark(args) -> int:
     say(summary.line())
     say("fes benchmark: scoring and writing the report ...")
     a = assess(results)
-    files = build_report(a, out)
+    files = build_report(a, out, workers=1 if args.serial else args.workers)
     if not args.quiet:
         board = a.document["leaderboard"]
         best = board[0] if board else None

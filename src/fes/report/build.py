@@ -1,5 +1,5 @@
 """Build the report of a results file: one self-contained HTML file (figures inline as base64 PNG) and a PDF
-(matplotlib's PdfPages) with the same tables and figures.
+with the same tables and figures (drawn on the spare cores, :mod:`.render`).
 
 >>> from fes.report import build_report
 >>> paths = build_report("results.h5", "fes-report")      # report.html, report.pdf (and fom.json)
@@ -7,14 +7,11 @@
 
 from __future__ import annotations
 
-import base64
-import io
 import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
 
 from .. import __version__
@@ -23,6 +20,7 @@ from ..fom.assessment import Assessment, assess
 from ..fom.matrix import COLUMNS, MET, NA, NOT_MET
 from . import figures as figs
 from . import tables
+from .render import Renderer, join_pdf
 
 TEMPLATES = Path(__file__).with_name("templates")
 
@@ -43,17 +41,8 @@ class _Fig:
     png: str = ""
 
 
-def _png(fig: Figure) -> str:
-    """The figure as a base64 PNG; its layout, computed for this first drawing, is then kept for the PDF's
-    (a constrained layout takes as long to compute as the figure to draw)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    fig.set_layout_engine("none")
-    return base64.b64encode(buf.getvalue()).decode("ascii")
-
-
-def _sections(a: Assessment, progress=None) -> list[dict]:
-    """Figures of the report, grouped in sections, each rendered once (PNG) and kept for the PDF."""
+def _sections(a: Assessment, progress=None, built=None) -> list[dict]:
+    """Figures of the report, grouped in sections; ``built(figure)`` is called with each as it is built."""
     doc = a.document
     scen = [s["id"] for s in doc["scenarios"]]
     faulty = {s["id"]: s["faulty_runs"] > 0 for s in doc["scenarios"]}
@@ -75,6 +64,8 @@ def _sections(a: Assessment, progress=None) -> list[dict]:
     def add(anchor, caption, fig):
         if fig is not None:
             by[anchor]["figures"].append(_Fig(anchor, caption, fig))
+            if built is not None:
+                built(fig)
 
     for sid in scen:
         if faulty[sid]:
@@ -89,10 +80,12 @@ def _sections(a: Assessment, progress=None) -> list[dict]:
 
 
 def build_report(source: str | os.PathLike | Assessment, out_dir: str | os.PathLike, *, write_json: bool = True,
-                 progress=None) -> ReportFiles:
+                 progress=None, workers: int | None = None) -> ReportFiles:
     """Write ``report.html``, ``report.pdf`` (and ``fom.json`` with ``write_json``) to ``out_dir``.
 
-    ``source`` is a results file or an :class:`~fes.fom.Assessment` already made from one.
+    ``source`` is a results file or an :class:`~fes.fom.Assessment` already made from one. The pages are
+    drawn on ``workers`` processes (default: one per core; 1 draws them in this process); the files are the
+    same either way.
     """
     a = source if isinstance(source, Assessment) else assess(source)
     out = Path(out_dir)
@@ -106,26 +99,45 @@ def build_report(source: str | os.PathLike | Assessment, out_dir: str | os.PathL
         fom_path = out / "fom.json"
         _write_text(fom_path, json.dumps(doc, indent=1, sort_keys=False))
 
-    sections = _sections(a, progress)
-    matrix_fig = figs.matrix(a)
+    # Every page is drawn to PDF, and the figures of the HTML to PNG first; each figure goes to the renderer
+    # as soon as it is built, so that drawing overlaps building.
+    handles = {}
+    expected = len(doc["scenarios"]) * (len(doc["designs"]) + 3) + 8
+    with Renderer(workers, pages=expected) as renderer:
+        def submit(fig: Figure, png: bool) -> None:
+            handles[id(fig)] = renderer.submit(fig, png)
+
+        sections = _sections(a, progress, lambda fig: submit(fig, True))
+        matrix_fig = figs.matrix(a)
+        submit(matrix_fig, True)
+        pages = _pdf_pages(a, sections, matrix_fig)
+        for p in pages:
+            if id(p) not in handles:
+                submit(p, False)
+        drawings = {key: renderer.result(h) for key, h in handles.items()}
     for sec in sections:
         for f in sec["figures"]:
-            f.png = _png(f.figure)
-    matrix_png = _png(matrix_fig)
+            f.png = drawings[id(f.figure)].png
 
-    html = _html(a, sections, matrix_png)
+    html = _html(a, sections, drawings[id(matrix_fig)].png)
     html_path = out / "report.html"
     _write_text(html_path, html)
 
     pdf_path = out / "report.pdf"
-    n = _pdf(a, sections, matrix_fig, pdf_path)
-    return ReportFiles(html_path, pdf_path, fom_path, n)
+    pdf = join_pdf([drawings[id(p)].pdf for p in pages],
+                   {"Title": f"FES benchmark report: {doc['campaign']}", "Creator": f"FES {__version__}"})
+    _write_bytes(pdf_path, pdf)
+    return ReportFiles(html_path, pdf_path, fom_path, len(pages))
 
 
 def _write_text(path: Path, text: str) -> None:
+    _write_bytes(path, text.encode("utf-8"))
+
+
+def _write_bytes(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        tmp.write_text(text, encoding="utf-8")
+        tmp.write_bytes(data)
         os.replace(tmp, path)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
@@ -225,7 +237,8 @@ def _wrap(text: str, width: int) -> str:
     return "\n".join(textwrap.wrap(text, width)) if len(text) > width else text
 
 
-def _pdf(a: Assessment, sections: list[dict], matrix_fig: Figure, path: Path) -> int:
+def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[Figure]:
+    """The PDF's pages in order: title, leaderboard, matrix, tables, the figures' sections, definitions."""
     doc = a.document
     pages: list[Figure] = []
     title = Figure(figsize=(11.69, 8.27), dpi=100)
@@ -254,8 +267,4 @@ def _pdf(a: Assessment, sections: list[dict], matrix_fig: Figure, path: Path) ->
         pages += [f.figure for f in sec["figures"]]
     defs = [[k, v] for k, v in doc["definitions"].items()]
     pages += _table_pages("Definitions", ["figure", "definition"], defs)
-    with PdfPages(path, metadata={"Title": f"FES benchmark report: {doc['campaign']}", "Creator": f"FES {__version__}"}) as pdf:
-        for p in pages:
-            pdf.savefig(p)
-    return len(pages)
-
+    return pages
