@@ -275,3 +275,47 @@ def test_the_global_filters_fly_the_same_on_both_paths_in_the_closed_loop(mode):
         else:
             np.testing.assert_array_equal(got[name], ref[name])
     assert not got["hinf_global.failed"].any()
+
+
+def _monitor_inputs(n, steps, seed=0):
+    """The local monitor's inputs (steps, n, 12): six commands (sines and a doublet of run-dependent size, one
+    beyond its stops) and the six rod sensors of nominal servos under them, with noise; run 1's first rod stuck
+    from 2 s and run 2's last rod sensor NaN from 3 s."""
+    from fes.fdd.reference.local_monitor import ACTUATORS
+    from fes.fdd.reference.servo import ServoModel, nominal_settings
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(steps) * TS
+    size = rng.uniform(0.0, 0.3, n)
+    c = 0.02 + size[None, :, None] * np.sin(2.0 * t[:, None, None] + np.arange(6))
+    c[:, :, 0] += np.where((t > 1.0) & (t < 1.4), 0.2, 0.0)[:, None]
+    c[:, :, 4] += np.where(t > 2.5, 0.5, 0.0)[:, None]  # beyond the elevator's upper stop (10 deg)
+    servo = ServoModel(n, TS, **nominal_settings(ACTUATORS))
+    rod = np.array([servo.step(ck) for ck in c]) + rng.normal(0.0, 2e-4, c.shape)
+    rod[t >= 2.0, 1, 0] = rod[t < 2.0, 1, 0][-1]
+    rod[t >= 3.0, 2, 5] = np.nan
+    return np.concatenate([c, rod], axis=2)
+
+
+@pytest.mark.parametrize("delays", ["nominal", "per_run", "none"])
+def test_the_compiled_local_monitor_is_its_numpy_objects_bit_for_bit(delays):
+    from fes.fdd.reference.local_monitor import LocalMonitor
+
+    design, n = LocalMonitor(), 7
+    u = _monitor_inputs(n, 500)
+    settings = _settings(design, n)
+    rng = np.random.default_rng(4)
+    for k in ("threshold", "threshold_gain", "confirmation_time"):
+        settings[k] = settings[k] * rng.uniform(0.5, 1.5, settings[k].shape)
+    if delays == "per_run":  # none, whole samples, between samples, the line's length
+        settings["delay"] = rng.choice([0.0, 0.03, 0.075, 0.08], (n, 6))
+    elif delays == "none":
+        settings["delay"] = np.zeros((n, 6))
+    ref = _fly(design, n, u, {k: v.copy() for k, v in settings.items()}, "numpy")
+    got = _fly(design, n, u, {k: v.copy() for k, v in settings.items()}, "numba")
+    for a, b in zip(got, ref):
+        assert a.shape == b.shape and a.dtype == b.dtype
+        np.testing.assert_array_equal(a, b)
+    if delays == "nominal":  # the model is the rods' servo: the stuck rod alarms, a healthy one does not
+        assert ref[1][:, 1, 0].any() and not ref[1][:, 0].any()
+    assert np.isnan(ref[0][-1, 2, 5]) and np.isfinite(ref[0][-1, 2, :5]).all()

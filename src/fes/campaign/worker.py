@@ -285,6 +285,7 @@ class AlarmRecorder:
         n = block.n_runs
         self.n_alarms = int(np.prod(block.outputs["alarms"].shape, dtype=int))
         self.prev = np.zeros((n, self.n_alarms), dtype=bool)
+        self._alarms = f"{block.name}.alarms"
         self.watch = [f"{block.name}.{p}" for p in ("residuals", "alarms", "estimates") if p in block.outputs]
         #: what it reads (so the engine computes no output for it alone)
         self.signals = tuple(self.watch)
@@ -297,8 +298,8 @@ class AlarmRecorder:
     def __call__(self, k: int, t: float, signals) -> None:
         if k % self.period:
             return
-        a = np.asarray(signals[f"{self.name}.alarms"]).reshape(len(self.prev), -1)
-        now = a > 0.5
+        n = len(self.prev)
+        now = np.asarray(signals[self._alarms]).reshape(n, -1) > 0.5
         changed = now != self.prev
         if changed.any():
             rows, cols = np.nonzero(changed)
@@ -308,9 +309,11 @@ class AlarmRecorder:
             self._edges.append(np.where(now[rows, cols], 1, -1).astype(np.int8))
             self.prev = now
         for name in self.watch:
-            v = np.asarray(signals[name]).reshape(len(self.prev), -1)
-            bad = ~np.isfinite(v).all(axis=1)
-            if bad.any():
+            v = np.asarray(signals[name])
+            # a NaN or an Inf anywhere makes the sum non-finite (so does a sum that overflows): only then look
+            # for the runs (one reduction a hit instead of four array operations)
+            if not np.isfinite(v.sum()):
+                bad = ~np.isfinite(v.reshape(n, -1)).all(axis=1)
                 first = bad & np.isnan(self.nan_time)
                 self.nan_time[first] = t
 

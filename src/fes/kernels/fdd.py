@@ -1,4 +1,4 @@
-"""The global filters of the reference designs compiled: one sample of a whole design as one loop over runs.
+"""The reference designs compiled: one sample of a whole design as one loop over runs.
 
 A global filter (:class:`fes.fdd.reference.global_filter.GlobalFilter`) steps, per sample, the nominal servo
 models of the five lateral commands (:class:`~fes.fdd.reference.servo.ServoModel`), the two activity signals
@@ -8,7 +8,9 @@ its linear core (:class:`~fes.fdd.reference.global_filter.LinearCore`) and its e
 numpy operations on small arrays. :func:`global_filter_step` does the same arithmetic in the same order per
 run, in one call, with the coefficients the numpy objects computed at reset (so the two paths share every
 ``exp``). Only the core's sums run in another order than ``einsum``'s (term by term, in column order), so
-residuals agree to a few ulp, not bit for bit.
+residuals agree to a few ulp, not bit for bit. The local monitor
+(:class:`fes.fdd.reference.local_monitor.LocalMonitor`: six such servo models, the command-rate envelope and
+the confirmation rule, some 30 numpy operations a sample) is :func:`local_monitor_step`, bit for bit.
 
 The maxima and clips keep numpy's NaN propagation, so a run whose inputs turn NaN gets NaN residuals on either
 path (and fails the run in :class:`fes.fdd.api.DesignBlock`, as it must).
@@ -276,6 +278,71 @@ def global_filter_step(u, n_meas, ny_col, ail_first, ail_last,
                     c2j[b] = gn
                     alarm[r0 + b, j] = gp > p2[b] or gn > p2[b]
                     res[r0 + b, p + j] = _max(gp, gn)
+
+
+@jit
+def local_monitor_step(u, alpha, max_step, pmin, pmax, whole, frac, interp, buf, rod, keep, last, envelope,
+                       base, gain, need, count, clock, sample_time, res, alarm, threshold):
+    """One sample of the local monitor (:class:`fes.fdd.reference.local_monitor.LocalMonitor`) for every run and
+    servo: residuals ``res`` (rod sensor - modelled position, rad), thresholds ``threshold`` (rad) and alarms
+    ``alarm`` (bool), all (n, k); the states advance in place. The arithmetic of its numpy objects
+    (:class:`~fes.fdd.reference.servo.ServoModel`, :class:`~fes.fdd.reference.envelope.CommandActivity`,
+    :class:`fes.fdd.ThresholdConfirm`) in their order, so the two paths agree bit for bit.
+
+    ``u`` (n, 2k): the commands, then the rod sensors. Servo models, (n, k) SI: ``alpha``, ``max_step``,
+    ``pmin``, ``pmax``, the delay line's ``whole`` samples (int) and ``frac``, ``interp`` whether any
+    interpolates; states ``buf`` (L, n, k), the delay line as a ring (the newest sample in row ``clock[1]``),
+    and ``rod``. Activity: the decay factor ``keep``, states ``last`` (the last command) and ``envelope``
+    (rad/s). Threshold ``base + gain envelope``; ``need`` the samples to confirm, state ``count`` (the samples
+    over the threshold, -1 when none). ``clock[0]`` the samples so far: the first starts the servo models at
+    rest under the commands and the envelope at 0.
+    """
+    n, k = rod.shape
+    L = buf.shape[0]
+    first = clock[0] == 0
+    if first:
+        for i in range(n):
+            for j in range(k):
+                c0 = _clip(u[i, j], pmin[i, j], pmax[i, j])
+                rod[i, j] = c0
+                for q in range(L):
+                    buf[q, i, j] = c0
+    clock[0] += 1
+    head = clock[1]
+    new = head + 1 if head + 1 < L else 0  # the ring's row of this sample
+    clock[1] = new
+    for i in range(n):
+        for j in range(k):
+            c = u[i, j]
+            d = c
+            if L > 0:
+                w = whole[i, j]
+                at = head - w + 1  # the row of the sample w back (w >= 1)
+                if at < 0:
+                    at += L
+                if w > 0:
+                    d = buf[at, i, j]
+                if interp:  # and the sample before it, the oldest where w is the line's length
+                    at_next = head if w == 0 else (at if w >= L else at - 1)
+                    if at_next < 0:
+                        at_next += L
+                    d = d + frac[i, j] * (buf[at_next, i, j] - d)
+                buf[new, i, j] = c  # this sample over the oldest, once read
+            now = rod[i, j]
+            travel = _clip(alpha[i, j] * (d - now), -max_step[i, j], max_step[i, j])
+            rod[i, j] = _clip(now + travel, pmin[i, j], pmax[i, j])
+            r = u[i, k + j] - now
+            rate = 0.0 if first else abs(c - last[i, j]) / sample_time
+            last[i, j] = c
+            env = _max(rate, envelope[i, j] * keep[i, j])
+            envelope[i, j] = env
+            thr = base[i, j] + gain[i, j] * env
+            over = abs(r) > thr
+            cnt = count[i, j] + 1.0 if over else -1.0
+            count[i, j] = cnt
+            res[i, j] = r
+            threshold[i, j] = thr
+            alarm[i, j] = over and cnt >= need[i, j]
 
 
 @jit

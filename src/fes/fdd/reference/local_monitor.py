@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ... import kernels
 from ..api import Design, Setting
 from ..evaluation import ThresholdConfirm
 from ..registry import register_design
@@ -79,9 +80,53 @@ class LocalMonitor(Design):
         self._rule = ThresholdConfirm(self._base, settings["confirmation_time"], ts)
         self._rule.reset(n_runs, _K)
         self.threshold = None
+        standard = (type(self._servo) is ServoModel and type(self._activity) is CommandActivity
+                    and type(self._rule) is ThresholdConfirm)  # what the kernel computes
+        self._compiled = _CompiledMonitor(self, n_runs) if kernels.enabled() and n_runs and standard else None
 
     def step(self, t, u):
+        if self._compiled is not None:
+            r, alarms, self.threshold = self._compiled.step(u)
+            return r, alarms
         command, rod = u[:, :_K], u[:, _K:]
         r = rod - self._servo.step(command)
         self.threshold = self._base + self._gain * self._activity.step(command)
         return r, self._rule.step(r, self.threshold)
+
+
+class _CompiledMonitor:
+    """The monitor's states and coefficients for :func:`fes.kernels.fdd.local_monitor_step`, one call a sample.
+
+    The coefficients are those of the numpy objects :meth:`LocalMonitor.reset` built, so both paths compute
+    with the same numbers; the states start where the objects' do (the first sample starts the servo models).
+    """
+
+    def __init__(self, monitor: LocalMonitor, n: int):
+        from ...kernels import fdd
+
+        self._kernel = fdd.local_monitor_step
+        servo, activity, rule, line = monitor._servo, monitor._activity, monitor._rule, monitor._servo.line
+
+        def per(a, dtype=float):  # (n, k) C-contiguous
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=dtype).reshape(n, -1), (n, _K)))
+
+        self.n_runs = n
+        self.sample_time = float(activity.sample_time)
+        self.servo = (per(servo.alpha), per(servo.max_step), per(servo.pmin), per(servo.pmax),
+                      per(line.whole, np.int64), per(line.frac), bool(line._interp))
+        self.buf, self.rod = np.zeros((line.length, n, _K)), np.zeros((n, _K))
+        self.keep, self.last, self.envelope = per(activity._keep), np.zeros((n, _K)), np.zeros((n, _K))
+        self.base, self.gain = per(monitor._base), per(monitor._gain)
+        self.need, self.count = per(rule._need), np.full((n, _K), -1.0)
+        self.clock = np.zeros(2, dtype=np.int64)  # samples so far, the delay ring's newest row
+
+    def step(self, u):
+        u = np.ascontiguousarray(u, dtype=float)
+        if u.shape != (self.n_runs, 2 * _K):  # the kernel does not check its indices
+            raise ValueError(f"local_monitor: inputs of shape {u.shape}, expected ({self.n_runs}, {2 * _K})")
+        n = self.n_runs
+        res, threshold = np.empty((n, _K)), np.empty((n, _K))
+        alarm = np.empty((n, _K), dtype=bool)
+        self._kernel(u, *self.servo, self.buf, self.rod, self.keep, self.last, self.envelope, self.base,
+                     self.gain, self.need, self.count, self.clock, self.sample_time, res, alarm, threshold)
+        return res, alarm, threshold
