@@ -12,7 +12,9 @@ design block is watched by
   for the other designs (its outputs read NaN, its alarms 0). A closed-loop design's error fails the chunk,
   since the aircraft read its outputs. The guard also times the design (cost figure of merit). A design block
   that contains its own failures per run (``failure_messages()``, as :class:`fes.fdd.api.DesignBlock` does)
-  has them recorded as its failed runs.
+  has them recorded as its failed runs; one that also says it checks its design's outputs
+  (``validates_outputs``, as ``DesignBlock`` does) has its outputs checked by neither the guard nor the
+  recorder again.
 """
 
 from __future__ import annotations
@@ -193,6 +195,8 @@ class DesignGuard:
         self.passive = passive
         self.error = ""
         self.seconds = 0.0
+        #: a block that checks its design's outputs and records its failed runs (fes.fdd.api.DesignBlock)
+        self._validated = bool(getattr(block, "validates_outputs", False))
         n = block.n_runs
         self._fallback = {
             p: np.zeros((n, *port.shape)) if p == "alarms" else np.full((n, *port.shape), np.nan)
@@ -214,7 +218,7 @@ class DesignGuard:
         t0 = time.perf_counter()
         try:
             out = self._output(t, x, z, u)
-            bad = self._check(out)
+            bad = "" if self._validated else self._check(out)
             if bad:
                 self._fail(t, bad)
                 out = self._fallback
@@ -286,9 +290,12 @@ class AlarmRecorder:
         self.n_alarms = int(np.prod(block.outputs["alarms"].shape, dtype=int))
         self.prev = np.zeros((n, self.n_alarms), dtype=bool)
         self._alarms = f"{block.name}.alarms"
-        self.watch = [f"{block.name}.{p}" for p in ("residuals", "alarms", "estimates") if p in block.outputs]
+        watched = [f"{block.name}.{p}" for p in ("residuals", "alarms", "estimates") if p in block.outputs]
         #: what it reads (so the engine computes no output for it alone)
-        self.signals = tuple(self.watch)
+        self.signals = tuple(watched)
+        # the outputs whose NaN or Inf it times: none of a block that fails those runs itself (their failure
+        # messages say why and when)
+        self.watch = [] if getattr(block, "validates_outputs", False) else watched
         self.nan_time = np.full(n, np.nan)
         self._rows: list[np.ndarray] = []
         self._cols: list[np.ndarray] = []

@@ -453,6 +453,10 @@ class DesignBlock(Block):
     held = True
     #: parameters of the record that are not settings of the design
     FIXED_PARAMETERS: ClassVar[tuple[str, ...]] = ("plugin", "isolation")
+    #: the block checks what the design returns (structure, shape, dtype, finiteness, 0/1 alarms), fails the runs
+    #: of bad outputs with the reason (:meth:`failure_messages`) and outputs NaN for them: a campaign's worker
+    #: need not check its outputs again (:class:`fes.campaign.worker.DesignGuard`)
+    validates_outputs: ClassVar[bool] = True
 
     def __init__(self, params: Params, ctx: BlockContext, design: Design | None = None, *,
                  bus: Bus | None = None, strict: bool = False):

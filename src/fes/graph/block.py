@@ -456,6 +456,21 @@ class FusedBlocks:
         """The group's next discrete state, at a sample hit (a new dict; ``z`` is not mutated)."""
         return z
 
+    #: A group that names the ports here (the same for every member) is called by the engine with flat lists,
+    #: which spares the dicts a call per member: :meth:`output_flat` and :meth:`update_flat` take the input
+    #: arrays member by member, ``input_ports`` in order within a member, and :meth:`output_flat` gives the
+    #: output arrays in the same way, ``output_ports`` in order. Empty: the dict-per-member methods above.
+    input_ports: tuple[str, ...] = ()
+    output_ports: tuple[str, ...] = ()
+
+    def output_flat(self, t: float, z: State, u: list[np.ndarray]) -> list[np.ndarray]:
+        """:meth:`output` with flat lists (see :attr:`input_ports`)."""
+        raise NotImplementedError
+
+    def update_flat(self, t: float, z: State, u: list[np.ndarray]) -> State:
+        """:meth:`update` with the inputs as a flat list (see :attr:`input_ports`)."""
+        raise NotImplementedError
+
     def __repr__(self) -> str:
         return f"<{type(self).__name__} of {len(self.members)}: {', '.join(b.name for b in self.members)}>"
 

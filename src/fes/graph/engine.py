@@ -243,12 +243,15 @@ class Engine:
         updates = []
         for name in self._updating:
             fused = self._fused.get(name)
-            if fused is not None:
+            flat = None if fused is None else self._flat_inputs(fused)
+            if flat is not None:
+                updates.append((name, fused.update_flat, None, flat, self._period[name], 2))
+            elif fused is not None:
                 inputs = tuple(self._inputs[b.name] for b in fused.members)
-                updates.append((name, fused.update, None, inputs, self._period[name], True))
+                updates.append((name, fused.update, None, inputs, self._period[name], 1))
             else:
                 updates.append((name, blocks[name].update, self._slices.get(name), self._inputs[name],
-                                self._period[name], False))
+                                self._period[name], 0))
 
         x, z = self.initial_state()
         # Placeholders: a block called for part of its outputs (port-level order) may read an input that is
@@ -285,7 +288,9 @@ class Engine:
                 z_next = {}
                 for name, update, sl, inputs, period, fused in updates:
                     if k % period == 0:
-                        if fused:
+                        if fused == 2:  # a fused group called with flat lists
+                            z_next[name] = update(t, z[name], [sig[src] for src in inputs])
+                        elif fused:
                             z_next[name] = update(t, z[name], [{p: sig[src] for p, src in i} for i in inputs])
                         else:
                             z_next[name] = update(t, x[:, sl] if sl is not None else None, z[name],
@@ -345,12 +350,32 @@ class Engine:
                 if ports is not None:
                     self._selected[name] = ports
 
+    def _flat_inputs(self, group) -> tuple | None:
+        """The signal keys of a fused group's inputs, member by member, where it takes flat lists (None where
+        it takes a dict per member, or a member's input is not wired)."""
+        ports = getattr(group, "input_ports", ())
+        if not ports:
+            return None
+        wired = [dict(self._inputs[b.name]) for b in group.members]
+        if any(p not in w for w in wired for p in ports):
+            return None
+        return tuple(w[p] for w in wired for p in ports)
+
     def _plan(self, calls: tuple[Call, ...]) -> list[tuple]:
         """Per call: (name, output method, state slice, inputs, (signal key, port) pairs, period, held, kind),
-        kind 0 for a block, 1 for a fused group, 2 for a linear subsystem."""
+        kind 0 for a block, 1 for a fused group, 2 for a linear subsystem, 3 for a fused group called with flat
+        lists (inputs the signal keys, outputs (signal key, index) pairs)."""
         blocks = self.graph.blocks
         plan = []
         for c in calls:
+            group = self._fused.get(c.block) if c.members else None
+            flat = None if group is None or c.block in self.schedule.linear else self._flat_inputs(group)
+            if flat is not None:
+                ports = group.output_ports
+                at = {b.name: i * len(ports) for i, b in enumerate(group.members)}
+                outs = tuple(((m, p), at[m] + ports.index(p)) for m, ps in c.members for p in ps)
+                plan.append((c.block, group.output_flat, None, flat, outs, self._period[c.block], True, 3))
+                continue
             if c.members:
                 linear = c.block in self.schedule.linear
                 plan.append((c.block, self._fused[c.block].output, None,
@@ -368,6 +393,13 @@ class Engine:
         """Evaluate the calls of ``plan`` in order; at a major step, held blocks only at their sample hits."""
         for name, output, sl, inputs, outs, period, held, fused in plan:
             if major is not None and held and major % period:
+                continue
+            if fused == 3:  # a fused group, flat lists in and out
+                res = output(t, z[name], [sig[src] for src in inputs])
+                if check:
+                    self._check_flat(name, res)
+                for key, i in outs:
+                    sig[key] = res[i]
                 continue
             if fused == 2:  # a linear subsystem: the outputs it was asked for
                 res = output(x, [{p: sig[src] for p, src in i} for i in inputs])
@@ -461,6 +493,15 @@ class Engine:
             raise BlockError(f"fused group {name!r}: output() must return one dict per member ({len(members)})")
         for b, out in zip(members, res):
             self._check_outputs(b, list(b.outputs), out)
+
+    def _check_flat(self, name: str, res) -> None:
+        group = self._fused[name]
+        members, ports = group.members, group.output_ports
+        if not isinstance(res, (list, tuple)) or len(res) != len(members) * len(ports):
+            raise BlockError(f"fused group {name!r}: output_flat() must return {len(ports)} arrays per member "
+                             f"({len(members) * len(ports)})")
+        for i, b in enumerate(members):
+            self._check_outputs(b, list(ports), dict(zip(ports, res[i * len(ports):(i + 1) * len(ports)])))
 
     def _check_signal(self, name: str) -> None:
         try:

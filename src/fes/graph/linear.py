@@ -158,7 +158,6 @@ class LinearSubsystem:
             E[0, np.arange(k), o + np.arange(k)] = 1.0
             return E
 
-        out_rows: dict[str, list[int]] = {}
         for c in calls:
             if c.block not in index or c.members:
                 continue

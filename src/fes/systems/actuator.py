@@ -415,30 +415,42 @@ class FusedServos(FusedBlocks):
         out.update({key: np.stack([z[key] for z in zs]) for key in ("rod", "surface", "surface_rate", "held")})
         return out
 
-    def _commands(self, z, u):
+    input_ports = ("command",)
+    output_ports = ("position", "surface", "rod", "rod_sensed", "current")
+
+    def _commands(self, commands):
         command = self._command  # the members' commands stacked, a scratch array the kernel reads at once
-        for m, inputs in enumerate(u):
-            command[m] = inputs["command"]
+        for m, c in enumerate(commands):
+            command[m] = c
         return command
 
-    def _step(self, t, z, u):
+    def _step(self, z, commands):
         k = int(z["k"][0]) if self.n_runs else 0
         ring = z["ring"]
-        current, sensed, rod_next, rate_next = self._bank.step(self._commands(z, u), ring, k, z["rod"], self._white(k))
+        current, sensed, rod_next, rate_next = self._bank.step(self._commands(commands), ring, k, z["rod"],
+                                                               self._white(k))
         surface, rod = z["surface"], z["rod"]
-        outputs = [{"position": surface[m], "surface": surface[m], "rod": rod[m], "rod_sensed": sensed[m],
-                    "current": current[m]} for m in range(len(self.members))]  # fmt: skip
+        outputs = []
+        for m in range(len(self.members)):  # output_ports' order
+            outputs += (surface[m], surface[m], rod[m], sensed[m], current[m])
         z_next = {"k": z["k"] + 1, "rod": rod_next, "surface": rod_next, "surface_rate": rate_next,
                   "ring": ring, "held": sensed}
         return outputs, z_next
 
-    def output(self, t, z, u):
-        out, z_next = self._step(t, z, u)
-        self._memo.keep_members(t, z, u, z_next)
+    def output_flat(self, t, z, u):
+        out, z_next = self._step(z, u)
+        self._memo.keep_flat(t, z, u, z_next)
         return out
 
-    def update(self, t, z, u):
-        z_next = self._memo.get_members(t, z, u)
+    def update_flat(self, t, z, u):
+        z_next = self._memo.get_flat(t, z, u)
         if z_next is None and self._bank.command_free:  # a command came later in the pass than the output call
-            z_next = self._bank.with_command(self._memo.same_step(t, z), self._commands(z, u))
-        return z_next if z_next is not None else self._step(t, z, u)[1]
+            z_next = self._bank.with_command(self._memo.same_step(t, z), self._commands(u))
+        return z_next if z_next is not None else self._step(z, u)[1]
+
+    def output(self, t, z, u):
+        flat, n = self.output_flat(t, z, [inputs["command"] for inputs in u]), len(self.output_ports)
+        return [dict(zip(self.output_ports, flat[i:i + n])) for i in range(0, len(flat), n)]
+
+    def update(self, t, z, u):
+        return self.update_flat(t, z, [inputs["command"] for inputs in u])

@@ -36,6 +36,7 @@ inside a servo loop belongs to the actuator (:mod:`fes.systems.actuator`), where
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -329,20 +330,19 @@ class StepMemo:
             return None
         return self._value
 
-    def keep_members(self, t: float, z: dict, u, value) -> None:
-        """:meth:`keep` for a fused group, whose inputs ``u`` are one dict per member (the same ports in the
-        same order at every call): the key is their arrays in a list."""
-        self._key = (t, z, [arr for inputs in u for arr in inputs.values()])
+    def keep_flat(self, t: float, z: dict, u: list, value) -> None:
+        """:meth:`keep` for a fused group, whose inputs ``u`` are a flat list of arrays (the same ports in the
+        same order at every call, a new list each call)."""
+        self._key = (t, z, u)
         self._value = value
 
-    def get_members(self, t: float, z: dict, u):
-        """:meth:`get` for a fused group's inputs (see :meth:`keep_members`)."""
+    def get_flat(self, t: float, z: dict, u: list):
+        """:meth:`get` for a flat list of input arrays (see :meth:`keep_flat`)."""
         key = self._key
         if key is None or key[0] != t or key[1] is not z:
             return None
         kept = key[2]
-        now = [arr for inputs in u for arr in inputs.values()]
-        if len(now) != len(kept) or any(a is not b for a, b in zip(now, kept)):
+        if len(u) != len(kept) or not all(map(operator.is_, u, kept)):
             return None
         return self._value
 
@@ -556,22 +556,31 @@ class FusedSensors(FusedBlocks):
                 "filter": np.stack([z["filter"] for z in zs]), "buffer": self._bank.buffers(zs),
                 "held": np.stack([z["held"] for z in zs])}  # fmt: skip
 
-    def _hit(self, t, z, u):
+    input_ports = ("value",)
+    output_ports = ("measured",)
+
+    def _hit(self, z, values):
         k = int(z["k"][0]) if self.n_runs else 0
         value = self._value  # the members' inputs stacked, a scratch array the kernel reads at once
-        for m, inputs in enumerate(u):
-            value[m] = inputs["value"]
+        for m, v in enumerate(values):
+            value[m] = v
         y, state = self._bank.hit(value, self._white(k), z["primed"], z["filter"], z["buffer"])
-        return [{"measured": row} for row in y], {"k": z["k"] + 1, "primed": self._ones, **state, "held": y}
+        return list(y), {"k": z["k"] + 1, "primed": self._ones, **state, "held": y}
 
-    def output(self, t, z, u):
-        out, z_next = self._hit(t, z, u)
-        self._memo.keep_members(t, z, u, z_next)
+    def output_flat(self, t, z, u):
+        out, z_next = self._hit(z, u)
+        self._memo.keep_flat(t, z, u, z_next)
         return out
 
+    def update_flat(self, t, z, u):
+        z_next = self._memo.get_flat(t, z, u)
+        return z_next if z_next is not None else self._hit(z, u)[1]
+
+    def output(self, t, z, u):
+        return [{"measured": y} for y in self.output_flat(t, z, [inputs["value"] for inputs in u])]
+
     def update(self, t, z, u):
-        z_next = self._memo.get_members(t, z, u)
-        return z_next if z_next is not None else self._hit(t, z, u)[1]
+        return self.update_flat(t, z, [inputs["value"] for inputs in u])
 
 
 _SI = {"angle": "rad", "angular_rate": "rad/s", "dimensionless": "1", "speed": "m/s", "length": "m",
