@@ -358,6 +358,9 @@ class WindBlock(Block):
         dt = self.sample_time
         if self._kernel is not None:
             return self._update_kernel(t, z, u)
+        if self._noise is None and not self._gust_ever:  # still air, no gust in any run: nothing changes (the
+            # distance flown since a gust onset is read only where there is a gust)
+            return dict(z)
         tas = np.broadcast_to(np.asarray(u["tas"], dtype=float), (self.n_runs,))
         alt = np.broadcast_to(np.asarray(u["altitude"], dtype=float), (self.n_runs,))
         start = self._gust_start

@@ -620,7 +620,7 @@ class DesignBlock(Block):
                     raw, n, n_res, n_alarm, n_est, None if self._kernels is None else self._kernels.check_rows)
                 if res is None:
                     self._fail_all(t, *problem)
-                elif bad.any():
+                elif problem is not None:  # some rows are bad (check_outputs names the first problem)
                     self._fail_rows(t, bad, *problem)
         if res is None:
             res, alarms, est = np.zeros((n, n_res)), np.zeros((n, n_alarm)), np.zeros((n, n_est))
