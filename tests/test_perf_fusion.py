@@ -274,3 +274,39 @@ def test_scheduler_fuses_across_a_held_break():
     g.connect("src.y", "s0.u")
     g.connect("s0.y", "s1.u")
     assert list(Engine(g).schedule.groups.values()) == [("s0", "s1")]
+
+
+class FlatScale(Scale):
+    """:class:`Scale` whose fused group takes and gives flat lists (FusedBlocks.input_ports)."""
+
+    @classmethod
+    def fuse(cls, members):
+        return FusedScaleFlat(members)
+
+
+class FusedScaleFlat(FusedBlocks):
+    input_ports = ("u",)
+    output_ports = ("y",)
+    calls = 0
+
+    def output_flat(self, t, z, u):
+        FusedScaleFlat.calls += 1
+        return [b.k * v for b, v in zip(self.members, u)]
+
+
+def test_a_group_called_with_flat_lists_gives_what_the_dict_per_member_group_gives():
+    runs = {}
+    for cls in (Scale, FlatScale):
+        g = Graph(0.01)
+        g.add(Source("src"))
+        for i, k in enumerate((2.0, 3.0, 5.0)):
+            g.add(cls(f"s{i}", k))
+            g.connect("src.y", f"s{i}.u")
+        eng = Engine(g)
+        assert list(eng.schedule.groups.values()) == [("s0", "s1", "s2")]
+        FusedScaleFlat.calls = 0
+        runs[cls] = eng.run(0.05, log=["s0.y", "s1.y", "s2.y"])
+    assert FusedScaleFlat.calls == 6
+    for name in ("s0.y", "s1.y", "s2.y"):
+        np.testing.assert_array_equal(runs[FlatScale][name], runs[Scale][name])
+    np.testing.assert_allclose(runs[FlatScale]["s1.y"][0], 3.0 * (1.0 + np.arange(6) * 0.01), rtol=1e-6)

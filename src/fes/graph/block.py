@@ -469,7 +469,7 @@ class FusedBlocks:
 
     def update_flat(self, t: float, z: State, u: list[np.ndarray]) -> State:
         """:meth:`update` with the inputs as a flat list (see :attr:`input_ports`)."""
-        raise NotImplementedError
+        return z
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} of {len(self.members)}: {', '.join(b.name for b in self.members)}>"
