@@ -102,6 +102,8 @@ def build_report(source: str | os.PathLike | Assessment, out_dir: str | os.PathL
     # Every page is drawn to PDF, and the figures of the HTML to PNG first; each figure goes to the renderer
     # as soon as it is built, so that drawing overlaps building.
     handles = {}
+    # about the pages to come (a residual figure per scenario and design, up to three more per scenario, the
+    # tables), which sets how many processes are worth starting
     expected = len(doc["scenarios"]) * (len(doc["designs"]) + 3) + 8
     with Renderer(workers, pages=expected) as renderer:
         def submit(fig: Figure, png: bool) -> None:

@@ -108,8 +108,10 @@ class Renderer:
         if n > 1:
             import multiprocessing
 
-            # spawn: a fresh interpreter that imports matplotlib alone, whatever the caller has loaded
-            self._pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
+            try:  # spawn: a fresh interpreter that imports matplotlib alone, whatever the caller has loaded
+                self._pool = ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"))
+            except (OSError, NotImplementedError, ValueError):  # no processes here (a sandbox): draw in this one
+                self.workers = 1
 
     def submit(self, fig: Figure, png: bool = True) -> tuple[Figure, bool, Future | None]:
         """Start drawing ``fig``; :meth:`result` gives the drawing."""
