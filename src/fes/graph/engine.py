@@ -352,14 +352,18 @@ class Engine:
 
     def _flat_inputs(self, group) -> tuple | None:
         """The signal keys of a fused group's inputs, member by member, where it takes flat lists (None where
-        it takes a dict per member, or a member's input is not wired)."""
+        it takes a dict per member)."""
         ports = getattr(group, "input_ports", ())
         if not ports:
             return None
-        wired = [dict(self._inputs[b.name]) for b in group.members]
-        if any(p not in w for w in wired for p in ports):
-            return None
-        return tuple(w[p] for w in wired for p in ports)
+        keys = []
+        for b in group.members:
+            wired = dict(self._inputs[b.name])
+            for p in ports:
+                if p not in wired:
+                    raise BlockError(f"block {b.name!r} ({b.type_name}): input {p!r} is not connected")
+                keys.append(wired[p])
+        return tuple(keys)
 
     def _plan(self, calls: tuple[Call, ...]) -> list[tuple]:
         """Per call: (name, output method, state slice, inputs, (signal key, port) pairs, period, held, kind),

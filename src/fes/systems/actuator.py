@@ -447,10 +447,3 @@ class FusedServos(FusedBlocks):
         if z_next is None and self._bank.command_free:  # a command came later in the pass than the output call
             z_next = self._bank.with_command(self._memo.same_step(t, z), self._commands(u))
         return z_next if z_next is not None else self._step(z, u)[1]
-
-    def output(self, t, z, u):
-        flat, n = self.output_flat(t, z, [inputs["command"] for inputs in u]), len(self.output_ports)
-        return [dict(zip(self.output_ports, flat[i:i + n])) for i in range(0, len(flat), n)]
-
-    def update(self, t, z, u):
-        return self.update_flat(t, z, [inputs["command"] for inputs in u])

@@ -576,12 +576,6 @@ class FusedSensors(FusedBlocks):
         z_next = self._memo.get_flat(t, z, u)
         return z_next if z_next is not None else self._hit(z, u)[1]
 
-    def output(self, t, z, u):
-        return [{"measured": y} for y in self.output_flat(t, z, [inputs["value"] for inputs in u])]
-
-    def update(self, t, z, u):
-        return self.update_flat(t, z, [inputs["value"] for inputs in u])
-
 
 _SI = {"angle": "rad", "angular_rate": "rad/s", "dimensionless": "1", "speed": "m/s", "length": "m",
        "current": "A"}
