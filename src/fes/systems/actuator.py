@@ -402,6 +402,9 @@ class FusedServos(FusedBlocks):
     past commands (see :class:`_ServoBank`).
     """
 
+    input_ports = ("command",)
+    output_ports = ("position", "surface", "rod", "rod_sensed", "current")
+
     def __init__(self, members):
         super().__init__(members)
         self._bank = _ServoBank(self.members)
@@ -414,9 +417,6 @@ class FusedServos(FusedBlocks):
         out = {"k": zs[0]["k"][:1].copy(), "ring": self._bank.ring(zs)}  # the delay lines (see _ServoBank)
         out.update({key: np.stack([z[key] for z in zs]) for key in ("rod", "surface", "surface_rate", "held")})
         return out
-
-    input_ports = ("command",)
-    output_ports = ("position", "surface", "rod", "rod_sensed", "current")
 
     def _commands(self, commands):
         command = self._command  # the members' commands stacked, a scratch array the kernel reads at once

@@ -542,6 +542,9 @@ class FusedSensors(FusedBlocks):
     primed flags stacked.
     """
 
+    input_ports = ("value",)
+    output_ports = ("measured",)
+
     def __init__(self, members):
         super().__init__(members)
         self._bank = _SensorBank(self.members)
@@ -555,9 +558,6 @@ class FusedSensors(FusedBlocks):
         return {"k": zs[0]["k"][:1].copy(), "primed": np.stack([z["primed"] for z in zs]),
                 "filter": np.stack([z["filter"] for z in zs]), "buffer": self._bank.buffers(zs),
                 "held": np.stack([z["held"] for z in zs])}  # fmt: skip
-
-    input_ports = ("value",)
-    output_ports = ("measured",)
 
     def _hit(self, z, values):
         k = int(z["k"][0]) if self.n_runs else 0
