@@ -235,13 +235,18 @@ class Source(Block):
         return {"y": np.full(2, 1.0 + t)}
 
 
-def test_scheduler_fuses_parallel_members_in_one_call():
+def _parallel_scales(cls=Scale) -> Engine:
+    """A source feeding three scales in parallel (gains 2, 3, 5), which the scheduler fuses."""
     g = Graph(0.01)
     g.add(Source("src"))
     for i, k in enumerate((2.0, 3.0, 5.0)):
-        g.add(Scale(f"s{i}", k))
+        g.add(cls(f"s{i}", k))
         g.connect("src.y", f"s{i}.u")
-    eng = Engine(g)
+    return Engine(g)
+
+
+def test_scheduler_fuses_parallel_members_in_one_call():
+    eng = _parallel_scales()
     (group,) = eng.schedule.groups.values()
     assert group == ("s0", "s1", "s2")
     FusedScale.calls = 0
@@ -297,12 +302,7 @@ class FusedScaleFlat(FusedBlocks):
 def test_a_group_called_with_flat_lists_gives_what_the_dict_per_member_group_gives():
     runs = {}
     for cls in (Scale, FlatScale):
-        g = Graph(0.01)
-        g.add(Source("src"))
-        for i, k in enumerate((2.0, 3.0, 5.0)):
-            g.add(cls(f"s{i}", k))
-            g.connect("src.y", f"s{i}.u")
-        eng = Engine(g)
+        eng = _parallel_scales(cls)
         assert list(eng.schedule.groups.values()) == [("s0", "s1", "s2")]
         FusedScaleFlat.calls = 0
         runs[cls] = eng.run(0.05, log=["s0.y", "s1.y", "s2.y"])
