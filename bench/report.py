@@ -22,9 +22,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
+from fes.campaign.executors import default_workers  # noqa: E402
 from fes.fom.assessment import assess  # noqa: E402
 from fes.report import build_report  # noqa: E402
-from fes.report.render import available_cores  # noqa: E402
 
 
 def build(a, workers: int) -> tuple[float, str, int]:
@@ -45,7 +45,7 @@ def main(argv=None) -> int:
         from fom_support import toy_results
 
         args.results = toy_results()
-    workers = args.workers or available_cores()
+    workers = args.workers or default_workers()
     a = assess(args.results)
     serial, parallel, pages = [], [], 0
     for _ in range(args.repeats):

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 from matplotlib.figure import Figure
 
+from ..campaign.executors import default_workers
+
 #: PNG resolution of the HTML's figures (dots per inch)
 PNG_DPI = 100
 #: by default, a worker for every this many pages (starting one costs about a second, a page 0.3 s)
@@ -58,14 +60,6 @@ def _draw_pickled(blob: bytes, png: bool) -> Drawing:
     return draw(pickle.loads(blob), png)
 
 
-def available_cores() -> int:
-    """The number of cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
-
-
 def _main_reimportable() -> bool:
     """Whether a spawned process can import this program's main module (not one read from standard input)."""
     import sys
@@ -94,7 +88,7 @@ class Renderer:
 
     def __init__(self, workers: int | None = None, pages: int | None = None):
         if workers is None:
-            n = available_cores()
+            n = default_workers()
             if pages is not None:
                 n = min(n, max(1, pages // MIN_PAGES_PER_WORKER))
         else:
