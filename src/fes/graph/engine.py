@@ -373,7 +373,7 @@ class Engine:
         plan = []
         for c in calls:
             group = self._fused.get(c.block) if c.members else None
-            flat = None if group is None or c.block in self.schedule.linear else self._flat_inputs(group)
+            flat = None if group is None else self._flat_inputs(group)  # a linear subsystem names no ports
             if flat is not None:
                 ports = group.output_ports
                 at = {b.name: i * len(ports) for i, b in enumerate(group.members)}
