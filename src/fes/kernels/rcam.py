@@ -341,9 +341,9 @@ _CAS, _MACH, _GAMMA_ROW, _TRACK, _GROUND_SPEED = (14 + AIR_DATA_ROWS.index(n) fo
 @jit
 def outputs(n, x, rows, out, work):
     """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state ``x`` (n, 14) that :func:`prepare` has
-    evaluated into ``work``: ``out`` (25, n) = the 14 states, then :data:`AIR_DATA_ROWS`, the rows where ``rows``
-    (25,) is true (the others are left as they are: the calibrated airspeed and the flight path cost some six
-    library calls, for signals a scenario may not read)."""
+    evaluated into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`,
+    the rows where ``rows`` (25,) is true (the others are left as they are: the calibrated airspeed and the
+    flight path cost some six library calls, for signals a scenario may not read)."""
     S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
     want_cas, want_mach = rows[_CAS], rows[_MACH]
     want_path = rows[_GAMMA_ROW] or rows[_TRACK] or rows[_GROUND_SPEED]
@@ -636,11 +636,14 @@ class RcamKernel:
 
     def outputs(self, t, x, u) -> dict:
         self._prepare(x, u)
-        out = np.empty((25, self.n))
+        # rows of row_length: the kernel writes a run's 25 outputs down a column, and rows a multiple of 4 KiB
+        # apart (512 or 2,048 runs) would share cache sets (the outputs took 90 ns a run instead of 40)
+        out = np.empty((25, self._work.shape[1]))
         outputs(self.n, np.ascontiguousarray(x, dtype=float), self._rows, out, self._work)
         # keep the inputs alive with the key, so their ids cannot be reused by other arrays meanwhile
         self._memo = (self._key(t, x, u), tuple(u.values()), x)
-        return {name: out[j] for j, name in self._names}
+        n = self.n
+        return {name: out[j, :n] for j, name in self._names}
 
     def derivative(self, x, u) -> np.ndarray:
         n = self.n
