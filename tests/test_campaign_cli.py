@@ -34,7 +34,7 @@ def test_run_prints_a_summary_and_status_reads_it(results, capsys, tmp_path):
     assert main(["campaign", "run", "toy_lhs", "-o", str(out), "--serial", *CLI_DB]) == 0
     assert "10 runs (10 ok) in " in capsys.readouterr().out
     assert main(["campaign", "status", str(results)]) == 0
-    assert "campaign toy_grid, complete: 13 runs in 4 chunks (13 ok)" in capsys.readouterr().out
+    assert "campaign toy_grid, complete: 13 runs in 3 chunks (13 ok)" in capsys.readouterr().out
     assert main(["campaign", "status", "--json", str(results)]) == 0
     st = json.loads(capsys.readouterr().out)
     assert st["complete"] and st["counts"] == {"ok": 13}

@@ -35,12 +35,12 @@ def test_sigkill_then_resume_equals_the_uninterrupted_campaign(tmp_path, capsys)
     assert proc.returncode == -signal.SIGKILL
     assert not out.exists()
     shards = sorted(parts.glob("chunk-*.h5"))
-    assert 4 <= len(shards) < 13  # killed in the middle
+    assert 4 <= len(shards) < 12  # killed in the middle
     for p in shards:  # every finished chunk is whole
         with h5py.File(p, "r") as f:
             assert f.attrs["format"] == "fes-results-shard"
     manifest = json.loads((parts / "manifest.json").read_text())
-    assert manifest["n_chunks"] == 13 and len(manifest["chunks"]) <= len(shards)
+    assert manifest["n_chunks"] == 12 and len(manifest["chunks"]) <= len(shards)
 
     assert main(["campaign", "status", str(out)]) == 0
     assert "in progress" in capsys.readouterr().out

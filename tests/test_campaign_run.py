@@ -145,14 +145,15 @@ def test_interrupted_campaign_resumes_to_the_same_results(serial, tmp_path):
         run("toy_mc", out, executor=_Interrupting(3))
     assert not out.exists() and parts_dir(out).is_dir()
     st = status_summary(out)
-    assert not st["complete"] and st["chunks_done"] == 3 and st["n_chunks"] == 6
-    assert st["counts"]["ok"] == 1 + 4 + 2 and st["counts"]["pending"] == 7
+    # per scenario: the nominal run with the first 4 samples, then 2 samples
+    assert not st["complete"] and st["chunks_done"] == 3 and st["n_chunks"] == 4
+    assert st["counts"]["ok"] == (1 + 4) + 2 + (1 + 4) and st["counts"]["pending"] == 2
     with pytest.raises(UsageError, match="holds a campaign run with other settings"):
         run(spec("toy_mc", samples=5), out, resume=True)
     with pytest.raises(UsageError, match="exists; pass --resume"):
         run("toy_mc", out)
     summary = run("toy_mc", out, resume=True)
-    assert summary.chunks_resumed == 3 and summary.chunks_run == 3
+    assert summary.chunks_resumed == 3 and summary.chunks_run == 1
     assert not parts_dir(out).exists()
     assert_same_results(serial, out)
     assert status_summary(out)["complete"]

@@ -116,15 +116,18 @@ def test_layout_run_ids_cases_and_chunks():
     assert np.array_equal(lay.sample[:n_cases], [-1, 0, 1, 2, 3, 4])
     assert np.array_equal(lay.nominal, lay.sample == -1)
     assert np.array_equal(lay.row[:2 * n_cases], np.arange(2 * n_cases))
-    # chunks: consecutive runs of one scenario and group, the nominal run alone, at most chunk_size
+    # chunks: consecutive runs of one scenario and group, at most chunk_size sampled ones, the nominal run
+    # with the first of them
     covered = np.zeros(lay.n_runs, dtype=int)
     for c in lay.chunks:
         covered[c.start:c.stop] += 1
         assert len(set(lay.scenario_index[c.start:c.stop])) == 1 and len(set(lay.group[c.start:c.stop])) == 1
-        assert c.n_runs == 1 if c.nominal else 1 <= c.n_runs <= spec.chunk_size
+        assert np.array_equal(lay.nominal[c.start:c.stop], [c.nominal] + [False] * (c.n_runs - 1))
+        assert 1 <= (~lay.nominal[c.start:c.stop]).sum() <= spec.chunk_size
         assert np.all(lay.chunk[c.start:c.stop] == c.index)
     assert np.all(covered == 1)
-    assert [c.n_runs for c in lay.chunks[:4]] == [1, 2, 2, 1]
+    assert [c.n_runs for c in lay.chunks[:4]] == [3, 2, 1, 3]
+    assert [c.nominal for c in lay.chunks[:4]] == [True, False, False, True]
 
 
 def test_run_ids_do_not_depend_on_chunking():
@@ -132,7 +135,7 @@ def test_run_ids_do_not_depend_on_chunking():
     a, b = layout(_spec(chunk_size=1), groups), layout(_spec(chunk_size=4), groups)
     for col in ("scenario_index", "group", "case", "sample", "row", "nominal"):
         assert np.array_equal(getattr(a, col), getattr(b, col)), col
-    assert len(a.chunks) == 12 and len(b.chunks) == 6
+    assert len(a.chunks) == 10 and len(b.chunks) == 4
 
 
 def test_no_nominal_run():

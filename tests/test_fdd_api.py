@@ -117,7 +117,8 @@ def test_a_design_sees_only_its_declared_inputs():
         g.connect(src, f"spy.{port}")
     Engine(g).run(0.05)
     assert seen["u"] == (2, 1)
-    assert seen["ctx"] == {"name", "n_runs", "sample_time", "seed", "run_indices", "initial_inputs", "noise"}
+    assert seen["ctx"] == {"name", "n_runs", "sample_time", "seed", "run_indices", "initial_inputs", "noise",
+                           "quiet"}
 
 
 def test_a_raising_design_fails_its_own_runs_and_the_others_stand(db):

@@ -258,6 +258,10 @@ def steady_wind(speed, direction):
                     axis=-1)  # fmt: skip
 
 
+#: the discrete state a turbulent batch's quiet runs hold at zero
+_TURBULENT_STATE = ("gust", "gust_rates", "dryden_u", "dryden_v", "dryden_w", "dryden_p")
+
+
 @register_block
 class WindBlock(Block):
     """Steady wind, Dryden turbulence and a discrete gust, as a held block at the base step.
@@ -286,8 +290,11 @@ class WindBlock(Block):
         n = ctx.n_runs
         self._wind = steady_wind(self._scalar("wind_speed", 0.0), self._scalar("wind_direction", 0.0))
         self._wind = np.broadcast_to(self._wind, (n, 3)).copy()
-        # a nominal run (ctx.noise False) has no turbulence; the steady wind and the discrete gust stay
+        # a nominal run (ctx.noise False) has no turbulence; the steady wind and the discrete gust stay. So
+        # for the quiet runs of a turbulent batch (its nominal run): their filters and gusts stay at zero
         self._turbulent = self.intensity != "none" and getattr(ctx, "noise", True)
+        quiet = getattr(ctx, "quiet", None)
+        self._quiet = quiet if self._turbulent and quiet is not None and quiet.any() else None
         self._noise = self._white_noise() if self._turbulent else None
         self._gust_amplitude = self._vector("gust_amplitude", 0.0)
         self._gust_length = self._vector("gust_length", 1.0)
@@ -344,7 +351,18 @@ class WindBlock(Block):
                 z["gust"], z["gust_rates"] = dryden_output(s, tas, alt, self._wingspan,
                                                            self.intensity)  # fmt: skip
             z.update({f"dryden_{k}": v for k, v in s.items()})
+            if self._quiet is not None:
+                for key in _TURBULENT_STATE:
+                    z[key] = np.where(self._quiet.reshape(-1, *[1] * (z[key].ndim - 1)), 0.0, z[key])
         return z
+
+    def _hold_quiet(self, new, z):
+        """``new`` with the quiet runs' turbulence as it was (zero: they fly in still air)."""
+        if self._quiet is not None:
+            q = self._quiet
+            for key in _TURBULENT_STATE:
+                new[key] = np.where(q.reshape(-1, *[1] * (new[key].ndim - 1)), z[key], new[key])
+        return new
 
     def output(self, t, x, z, u):
         if self._gust_ever:
@@ -372,6 +390,7 @@ class WindBlock(Block):
             s, gust, rates = dryden_step(s, self._noise.next(), tas, alt, dt, self._wingspan,
                                          self.intensity)  # fmt: skip
             new.update(gust=gust, gust_rates=rates, **{f"dryden_{k}": v for k, v in s.items()})
+            new = self._hold_quiet(new, z)
         return new
 
     def _update_kernel(self, t, z, u):
@@ -392,4 +411,4 @@ class WindBlock(Block):
         step(z["dryden_u"], z["dryden_v"], z["dryden_w"], z["dryden_p"], self._noise.next(), tas, alt, float(dt),
              wingspan, w20, table, new["dryden_u"], new["dryden_v"], new["dryden_w"], new["dryden_p"], new["gust"],
              new["gust_rates"])
-        return new
+        return self._hold_quiet(new, z)

@@ -6,8 +6,9 @@ only: not on the batch it sits in, the order of the blocks, or the number of wor
 
 A noise block is held: it draws one sample per sample hit and holds it through the RK4 stages and until the
 next hit (discrete white noise; ``sigma`` is the standard deviation of each sample, not a spectral density).
-Samples are drawn 512 hits at a time per run. In a nominal run (``BlockContext.noise`` false) the random
-part is zero: a Gaussian block outputs its ``mean``, a uniform block the middle of its interval. The block keeps the index of the next sample in its discrete
+Samples are drawn 512 hits at a time per run. In a nominal run (``BlockContext.noise`` false, or a run of
+``BlockContext.quiet``) the random part is zero: a Gaussian block outputs its ``mean``, a uniform block the
+middle of its interval. The block keeps the index of the next sample in its discrete
 state, so its output is a function of (seed, run, name, hit index): evaluating a hit twice, or restarting
 from the initial state, gives the same numbers.
 """
@@ -67,10 +68,14 @@ class _Noise(GenericBlock):
         return {"k": np.zeros(self.n_runs, dtype=np.int64)}
 
     def _white(self, z) -> np.ndarray:
-        """The standard sample of this hit; the distribution's centre (0 or 0.5) when noise is off."""
+        """The standard sample of this hit; the distribution's centre (0 or 0.5) when noise is off, in the
+        batch or in its quiet runs (``BlockContext.quiet``)."""
+        centre = 0.0 if self.kind == "normal" else 0.5
         if not getattr(self.ctx, "noise", True) or not self.n_runs:
-            return np.full(self.n_runs, 0.0 if self.kind == "normal" else 0.5)
-        return self._draws.sample(int(z["k"][0]))
+            return np.full(self.n_runs, centre)
+        w = self._draws.sample(int(z["k"][0]))
+        quiet = getattr(self.ctx, "quiet", None)
+        return w if quiet is None else np.where(quiet, centre, w)
 
     def update(self, t, x, z, u):
         return {"k": z["k"] + 1}

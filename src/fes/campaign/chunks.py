@@ -14,9 +14,10 @@ run
     One simulation: a (scenario, group, case). Its *run id* is its stable index in the campaign, ordered by
     scenario, then group, then case; the runs of one scenario and group have consecutive ids.
 chunk
-    Consecutive runs of one scenario and group, at most ``chunk_size`` of them (the nominal run alone): the
-    unit of work. Chunking depends on the campaign only, never on the number of workers, and no result
-    depends on it.
+    Consecutive runs of one scenario and group, at most ``chunk_size`` sampled ones (the first chunk also
+    holds the nominal run, without noise, as it would fly alone: a batch of one run costs nearly as much as
+    a batch of sixty): the unit of work. Chunking depends on the campaign only, never on the number of
+    workers, and no result depends on it.
 """
 
 from __future__ import annotations
@@ -43,7 +44,8 @@ class Group:
 
 @dataclass(frozen=True)
 class Chunk:
-    """Runs ``start <= run < stop`` (run ids), all of one scenario and one group."""
+    """Runs ``start <= run < stop`` (run ids), all of one scenario and one group; ``nominal``: its first run is
+    the nominal one."""
 
     index: int
     start: int
@@ -118,12 +120,10 @@ def layout(spec: CampaignSpec, groups: tuple[Group, ...] | list[Group]) -> Layou
     for s in range(n_scen):
         for g in range(n_groups):
             first = (s * n_groups + g) * n_cases
-            bounds = []
-            lo = 0
-            if spec.nominal:
-                bounds.append((0, 1, True))
-                lo = 1
-            bounds.extend((a, min(a + spec.chunk_size, n_cases), False) for a in range(lo, n_cases, spec.chunk_size))
+            lo = int(spec.nominal)
+            bounds = [(a, min(a + spec.chunk_size, n_cases), False) for a in range(lo, n_cases, spec.chunk_size)]
+            if spec.nominal:  # the nominal run rides with the first chunk of samples
+                bounds[:1] = [(0, bounds[0][1] if bounds else 1, True)]
             for a, b, nom in bounds:
                 chunk = Chunk(len(chunks), first + a, first + b, spec.scenarios[s], s, g, nom)
                 chunk_of[chunk.start:chunk.stop] = chunk.index

@@ -236,6 +236,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     h.update(json.dumps([[g.designs, g.closed_loop] for g in groups]).encode())
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
+    h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
     return Plan(spec, tuple(groups), scenarios, list(designs.values()), lay, h.hexdigest())
 
 
@@ -247,10 +248,13 @@ def _tasks(plan: Plan, pending: Sequence[int]):
         sp = plan.scenarios[ch.scenario_index]
         g = plan.groups[ch.group]
         sl = slice(ch.start, ch.stop)
+        nominal = lay.nominal[sl]
+        sampled = ~nominal.all()  # the nominal run's row of unit points is not read: any sample's stands in
         yield ChunkTask(
             chunk=ch.index, scenario=ch.scenario, designs=g.designs,
             runs=np.arange(ch.start, ch.stop, dtype=np.int64), cases=lay.case[sl].copy(),
-            unit_points=None if ch.nominal else sp.points[g.index][lay.sample[sl]],
+            unit_points=sp.points[g.index][np.maximum(lay.sample[sl], 0)] if sampled else None,
+            nominal=nominal.copy() if sampled and nominal.any() else None,
             dimensions=tuple(sp.group_dimensions[g.index]), seed=spec.seed, duration=sp.duration,
             log=tuple(sp.logs[g.index]), decimation=sp.decimation, parameters=tuple(sp.parameters[g.index]),
             closed_loop=g.designs if g.closed_loop else (),
@@ -266,6 +270,8 @@ def _shard_info(plan: Plan, task: ChunkTask) -> ShardInfo:
     if task.unit_points is not None:
         cols = [sp.dimensions.index(d) for d in task.dimensions]
         points[:, cols] = task.unit_points
+        if task.nominal is not None:  # the nominal run, with no point of its own
+            points[task.nominal] = np.nan
     return ShardInfo(chunk=ch.index, scenario=ch.scenario, group=ch.group, rows=lay.row[ch.start:ch.stop],
                      unit_points=points, design_index=plan.design_index,
                      expected_designs=tuple(sp.designs[ch.group]))

@@ -24,7 +24,7 @@ import socket
 import time
 import traceback
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
@@ -109,9 +109,10 @@ def describe_exception(exc: BaseException) -> str:
 class ChunkTask:
     """A chunk of runs to simulate, with everything a worker needs besides the database.
 
-    ``unit_points`` is ``None`` for the nominal run (no uncertainty, no noise); ``dimensions`` the names of
-    its columns, checked against the assembly's own. ``parameters`` are the per-run values to return (the
-    sampled ones and those derived from them).
+    ``unit_points`` is ``None`` for a chunk of nominal runs (no uncertainty, no noise); ``dimensions`` the
+    names of its columns, checked against the assembly's own; ``nominal`` marks the nominal runs of a chunk
+    of sampled ones (their rows of ``unit_points`` are not read). ``parameters`` are the per-run values to
+    return (the sampled ones and those derived from them).
     """
 
     chunk: int
@@ -127,6 +128,7 @@ class ChunkTask:
     decimation: int
     parameters: tuple[str, ...] = ()
     closed_loop: tuple[str, ...] = ()
+    nominal: np.ndarray | None = None
 
     @property
     def n_runs(self) -> int:
@@ -356,19 +358,22 @@ def simulate_chunk(db, task: ChunkTask) -> ChunkResult:
     """Simulate every run of ``task`` in one batch and collect runs, events, traces and timings."""
     from ..db import sampling
     from ..graph.assemble import assemble
+    from ..graph.block import honours_quiet
     from ..graph.engine import Engine
 
     t0 = time.perf_counter()
     nominal = task.unit_points is None
     asm = assemble(db, task.scenario, run_indices=task.cases, seed=task.seed,
                    unit_points=None if nominal else np.asarray(task.unit_points, dtype=float),
-                   noise=not nominal, extra_members=task.designs)
+                   noise=False if nominal else None, extra_members=task.designs, nominal=task.nominal)
     if not nominal:
         dims = tuple(str(getattr(d, "name", d)) for d in sampling.dimensions(db, sampled_ids(asm)))
         if dims != tuple(task.dimensions):
             raise RuntimeError(f"the chunk's sampling dimensions {list(task.dimensions)} differ from the "
                                f"assembly's {list(dims)} (a bug in FES)")
     graph = asm.graph
+    if task.nominal is not None and not all(honours_quiet(b) for b in graph.blocks.values()):
+        return _nominal_apart(db, task)  # a block that may draw noise in the nominal run
     designs = [b for b in graph.blocks.values() if is_design(b)]
     guards = [DesignGuard(b, passive=b.name not in task.closed_loop and not getattr(b, "closed_loop", False))
               for b in designs]
@@ -420,6 +425,34 @@ def simulate_chunk(db, task: ChunkTask) -> ChunkResult:
         parameters={k: np.asarray(asm.values[k], dtype=float) for k in task.parameters if k in asm.values},
         timings={"worker": worker_label(), "setup_s": setup, "simulate_s": result.wall_time,
                  "steps": int(result.n_steps), "design_s": {b.name: g.seconds for b, g in zip(designs, guards)}},
+    )
+
+
+def _nominal_apart(db, task: ChunkTask) -> ChunkResult:
+    """:func:`simulate_chunk` of a chunk with its nominal run simulated alone, then the others in a batch."""
+    m = np.asarray(task.nominal, dtype=bool)
+    parts = [simulate_chunk(db, replace(task, runs=task.runs[rows], cases=task.cases[rows], nominal=None,
+                                        unit_points=points))
+             for rows, points in ((m, None), (~m, np.asarray(task.unit_points)[~m]))]
+    order = np.argsort(np.concatenate([task.runs[m], task.runs[~m]]), kind="stable")
+
+    def rows(values):
+        return np.concatenate([np.asarray(v) for v in values])[order]
+
+    a, b = parts
+    t = [p.timings for p in parts]
+    return ChunkResult(
+        chunk=task.chunk, runs=rows([a.runs, b.runs]),
+        status=[(a.status + b.status)[i] for i in order], error=[(a.error + b.error)[i] for i in order],
+        diverged_time=rows([a.diverged_time, b.diverged_time]),
+        diverged_signal=[(a.diverged_signal + b.diverged_signal)[i] for i in order],
+        designs=a.designs, design_error=[(a.design_error + b.design_error)[i] for i in order],
+        events={k: np.concatenate([a.events[k], b.events[k]]) for k in a.events},
+        time=a.time, traces={k: rows([a.traces[k], b.traces[k]]) for k in a.traces},
+        parameters={k: rows([a.parameters[k], b.parameters[k]]) for k in b.parameters},
+        timings={"worker": t[0]["worker"], "setup_s": t[0]["setup_s"] + t[1]["setup_s"],
+                 "simulate_s": t[0]["simulate_s"] + t[1]["simulate_s"], "steps": t[1]["steps"],
+                 "design_s": {k: v + t[1]["design_s"].get(k, 0.0) for k, v in t[0]["design_s"].items()}},
     )
 
 

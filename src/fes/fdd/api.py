@@ -48,7 +48,7 @@ import numpy as np
 from .. import kernels
 from ..db.units import UNITS
 from ..errors import AssemblyError, FesError, Location, Problem
-from ..graph.block import Block, BlockContext, Params, RunStreams, register_block
+from ..graph.block import Block, BlockContext, Params, RunStreams, honours_quiet, register_block
 from .bus import Bus
 
 API_VERSION = "1.0"
@@ -147,7 +147,10 @@ class DesignContext:
     initial_inputs:
         The declared inputs at the initial trim, (n_runs, n_inputs), NaN where not known.
     noise:
-        False for a nominal run (no uncertainty, no noise).
+        False for a batch of nominal runs (no uncertainty, no noise).
+    quiet:
+        The nominal runs of a noisy batch ((n_runs,) bool; they have no noise), or None. A design that adds
+        noise of its own leaves them without and says so (:attr:`Design.quiet_runs`).
     """
 
     name: str
@@ -157,6 +160,7 @@ class DesignContext:
     run_indices: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     initial_inputs: np.ndarray | None = None
     noise: bool = True
+    quiet: np.ndarray | None = None
 
     def streams(self, purpose: str) -> RunStreams:
         """Per-run random generators for the stream ``<design block>.<purpose>``, independent of the batch."""
@@ -188,6 +192,10 @@ class Design:
     #: the design's outputs feed back into the aircraft (fault-tolerant reallocation): it gets a simulation of
     #: its own in a campaign, where passive designs share one
     closed_loop: bool = False
+    #: True where the design adds no noise of its own, or none in the quiet runs of its context
+    #: (``DesignContext.quiet``): then a campaign simulates its nominal run with the noisy ones, in one batch.
+    #: None (the default): True for FES's reference designs, False for others.
+    quiet_runs: ClassVar[bool | None] = None
     #: outputs at ``t`` read the inputs at ``t``. Set False to output the previous sample's results instead
     #: (one sample delay), which breaks the algebraic loop of a design whose alarms feed the control laws.
     direct_feedthrough: bool = True
@@ -573,7 +581,7 @@ class DesignBlock(Block):
         ctx = DesignContext(
             name=self.name, n_runs=self.n_runs, sample_time=self.sample_time, seed=self.ctx.seed,
             run_indices=np.asarray(self.ctx.run_indices, dtype=np.int64), noise=self.ctx.noise,
-            initial_inputs=self._initial_inputs(),
+            quiet=self.ctx.quiet, initial_inputs=self._initial_inputs(),
         )
         try:
             self.design.reset(self.n_runs, {k: v.copy() for k, v in self.settings.items()}, ctx)
@@ -630,6 +638,11 @@ class DesignBlock(Block):
             est[f] = np.nan
             alarms[f] = 0.0
         return self._as_outputs({"residuals": res, "alarms": alarms, "estimates": est, "failed": self._failed})
+
+    @property
+    def quiet_runs(self) -> bool:
+        """The design's :attr:`Design.quiet_runs` (:func:`fes.graph.block.honours_quiet`)."""
+        return honours_quiet(self.design)
 
     def _as_outputs(self, z) -> dict[str, np.ndarray]:
         out = {"residuals": z["residuals"], "alarms": z["alarms"], "failed": z["failed"]}

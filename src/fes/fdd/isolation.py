@@ -100,6 +100,9 @@ class IsolatedDesign(Design):
         Address-space limit of the worker in bytes (``None``: no limit).
     """
 
+    #: what the design in the worker does with noise is not known here
+    quiet_runs = False
+
     def __init__(self, spec: str, base_dir=None, timeout: float = 60.0, memory_limit: int | None = None):
         self.spec = spec
         self.timeout = float(timeout)

@@ -200,6 +200,7 @@ def assemble(
     overrides: Mapping[str, object] | None = None,
     noise: bool | None = None,
     extra_members: Sequence[str] = (),
+    nominal: Sequence[bool] | np.ndarray | None = None,
 ) -> Assembly:
     """Build the graph of ``scenario_id`` for a batch of runs.
 
@@ -217,14 +218,17 @@ def assemble(
     overrides:
         ``"record.param"`` -> value (scalar or per-run array) applied after sampling (a parametric sweep).
     noise:
-        Whether noise sources are on; default: off for the nominal run (``unit_points=None``), else on.
+        Whether noise sources are on; default: off for the nominal runs (``unit_points=None``, or those of
+        ``nominal``), else on.
+    nominal:
+        Per run (n_runs,), the nominal runs of a batch of sampled ones (their rows of ``unit_points`` are not
+        read): each gets the nominal values and, unless ``noise`` is True, no noise; it flies as it would
+        alone (``unit_points=None``), to the bit.
     extra_members:
         Records added to the scenario's members (the FDD designs a campaign runs on the scenario).
     """
     from ..db import sampling
 
-    if noise is None:
-        noise = unit_points is not None
     scenario = resolve_scenario(db, scenario_id)
     for rid in extra_members:
         for m in _expand_member(db, rid, scenario.location, []):
@@ -234,6 +238,17 @@ def assemble(
     n = len(runs)
     if n < 1:
         raise AssemblyError.single("a batch needs at least one run")
+    nominal_rows = None if nominal is None or unit_points is None else np.asarray(nominal, dtype=bool).reshape(-1)
+    if nominal_rows is not None and len(nominal_rows) != n:
+        raise FesError(f"nominal has {len(nominal_rows)} entries for a batch of {n} runs")
+    if nominal_rows is not None and nominal_rows.all():
+        unit_points, nominal_rows = None, None  # every run nominal
+    elif nominal_rows is not None and not nominal_rows.any():
+        nominal_rows = None
+    quiet = None
+    if noise is None:
+        noise = unit_points is not None
+        quiet = nominal_rows
     problems = ProblemList()
 
     # Which members are blocks and which are attached to a block.
@@ -266,7 +281,14 @@ def assemble(
             raise FesError(f"unit_points must be None, 'random' or an array, got {unit_points!r}")
         dims = sampling.dimensions(db, sampled_ids)
         unit_points = sampling.random_unit_points(len(dims), seed, runs)
-    raw = sampling.sample(db, sampled_ids, unit_points, n_runs=n)
+    if nominal_rows is None:
+        raw = sampling.sample(db, sampled_ids, unit_points, n_runs=n)
+    else:  # the nominal runs' rows from the nominal values
+        points = np.where(nominal_rows[:, None], 0.5, np.asarray(unit_points, dtype=float))
+        raw = sampling.sample(db, sampled_ids, points, n_runs=n)
+        for k, v in sampling.sample(db, sampled_ids, None, n_runs=1).items():
+            raw[k] = np.array(raw[k])
+            raw[k][nominal_rows] = v[0]
     values = {k: _per_run(v, n, _param_shape(db, k)) for k, v in raw.items()}
     for key, v in (overrides or {}).items():
         if key not in values:
@@ -307,7 +329,7 @@ def assemble(
     for rid in block_ids:
         rec = db[rid]
         ctx = BlockContext(name=rid, n_runs=n, base_step=scenario.base_step, seed=seed, run_indices=runs,
-                           operating_point=op, attachments=attachments.get(rid, []), noise=noise,
+                           operating_point=op, attachments=attachments.get(rid, []), noise=noise, quiet=quiet,
                            linked=linked_of(rec), location=rec.location)
         try:
             block: Block = block_class(rec.type)(params_of(rec), ctx)

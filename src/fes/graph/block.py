@@ -235,7 +235,10 @@ class BlockContext:
     linked:
         Records this block's record links to by role, as role -> list of Attachment.
     noise:
-        False for a nominal run (no uncertainty, no noise): noise sources output zeros.
+        False for a batch of nominal runs (no uncertainty, no noise): noise sources output zeros.
+    quiet:
+        The runs of a noisy batch that have no noise (its nominal run, (n_runs,) bool), or None: each block
+        with noise gives those runs exactly what it gives a nominal run alone.
     """
 
     name: str
@@ -252,6 +255,8 @@ class BlockContext:
     linked: dict = field(default_factory=dict)
     #: False for a nominal run: noise sources and sensor noise output zeros
     noise: bool = True
+    #: the runs without noise in a noisy batch (its nominal run), or None
+    quiet: np.ndarray | None = None
     #: where the block's record is (file, line): relative file paths in the record are taken from its folder
     location: Any = None
 
@@ -262,6 +267,17 @@ class BlockContext:
     def op(self, port: str, default=None):
         """The operating-point value of this block's port ``port`` (``name.port``), or ``default``."""
         return self.operating_point.get(f"{self.name}.{port}", default)
+
+
+def _own(cls) -> bool:
+    return cls.__module__ == "fes" or cls.__module__.startswith("fes.")
+
+
+def honours_quiet(block) -> bool:
+    """Whether a batch may hold a nominal run among noisy ones with this block in it (:attr:`Block.quiet_runs`):
+    else the nominal run is simulated alone."""
+    q = getattr(block, "quiet_runs", None)
+    return _own(type(block)) if q is None else bool(q)
 
 
 class Block:
@@ -281,6 +297,11 @@ class Block:
     default_unit: ClassVar[str] = "1"
     #: also implements records of the catalogue's subtypes ``type_name.*`` (an FDD design's own record type)
     covers_subtypes: ClassVar[bool] = False
+    #: gives the quiet runs of a noisy batch (:attr:`BlockContext.quiet`, its nominal run) exactly what they
+    #: would get alone: True for a block that draws no noise or honours ``quiet``; None (the default) means
+    #: True for FES's own blocks and False for others (a plugin's block that draws noise knows only
+    #: ``BlockContext.noise``), see :func:`honours_quiet`
+    quiet_runs: ClassVar[bool | None] = None
 
     def __init__(self, params: Params, ctx: BlockContext):
         self.params = params

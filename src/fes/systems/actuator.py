@@ -116,7 +116,7 @@ class ServoActuator(Block):
         self.rod_noise = compact(np.where(noise > 0, noise, figures(self.grade, "rod").noise))
         self._noise_on = bool(ctx.noise) and bool(np.any(self.rod_noise > 0))
         self.line = DelayLine(delay, h)
-        self._white = WhiteSequences(ctx)
+        self._white = WhiteSequences(ctx, noise=("rod_noise",))
         self._memo = StepMemo()
 
         # float dynamics of a disconnected surface, exact transition over one step, per run
@@ -408,7 +408,8 @@ class FusedServos(FusedBlocks):
     def __init__(self, members):
         super().__init__(members)
         self._bank = _ServoBank(self.members)
-        self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "rod_noise", self.n_runs)
+        self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "rod_noise", self.n_runs,
+                                self.members[0].ctx.quiet)
         self._memo = StepMemo()
         self._command = np.empty((len(self.members), self.n_runs))
 

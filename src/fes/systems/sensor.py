@@ -131,6 +131,12 @@ def _chunk() -> int:
     return CHUNK_COMPILED if kernels.enabled() else CHUNK
 
 
+#: the sample a quiet run (a nominal run in a batch of noisy ones) draws: ``x + s * QUIET`` is ``x`` exactly for
+#: every ``x`` and every amplitude ``s >= 0`` (-0.0 is IEEE 754's additive identity; +0.0 would turn a reading
+#: of -0.0 into +0.0), so such a run reads what it reads alone, with the noise off
+QUIET = -0.0
+
+
 class WhiteSequence:
     """Sample ``k`` (n_runs,) of a per-run standard normal sequence, a pure function of (seed, run, name, k).
 
@@ -140,12 +146,14 @@ class WhiteSequence:
     initial state.
     """
 
-    def __init__(self, ctx: BlockContext, purpose: str):
+    def __init__(self, ctx: BlockContext, purpose: str, quiet: np.ndarray | None = None):
         self.ctx = ctx
         self.name = f"{ctx.name}.{purpose}"
         runs = ctx.run_indices if len(ctx.run_indices) else np.arange(ctx.n_runs)
         self._runs = np.asarray(runs, dtype=np.int64)
         self.chunk = _chunk()
+        #: the runs that draw :data:`QUIET` instead (a nominal run in a batch of noisy ones), or None
+        self.quiet = quiet if quiet is not None and quiet.any() else None
         self._rewind()
 
     def _rewind(self) -> None:
@@ -161,6 +169,8 @@ class WhiteSequence:
         while k >= self._start + self.chunk:
             self._buf = self._streams.standard_normal_steps(self.chunk)
             self._start += self.chunk
+            if self.quiet is not None:
+                self._buf[:, self.quiet] = QUIET
         return self._buf[k - self._start]
 
 
@@ -178,8 +188,9 @@ class WhiteBank:
     :class:`WhiteSequence`, copied into the rows.
     """
 
-    def __init__(self, ctxs, purpose: str, n_runs: int):
-        self.seqs = [None if c is None else WhiteSequence(c, purpose) for c in ctxs]
+    def __init__(self, ctxs, purpose: str, n_runs: int, quiet: np.ndarray | None = None):
+        self.quiet = quiet if quiet is not None and quiet.any() else None
+        self.seqs = [None if c is None else WhiteSequence(c, purpose, self.quiet) for c in ctxs]
         self.n_runs = n_runs
         self.chunk = _chunk()
         self._start = -self.chunk
@@ -215,6 +226,8 @@ class WhiteBank:
                 while self._k < k:
                     normals_rows(self._states, self._rows, self._now)
                     self._k += 1
+                if self.quiet is not None:
+                    self._now[0][:, self.quiet] = QUIET
             return self._now[0]
         if k < self._start or k >= self._start + self.chunk:
             start = (k // self.chunk) * self.chunk
@@ -228,16 +241,20 @@ class WhiteBank:
 
 
 class WhiteSequences:
-    """One :class:`WhiteSequence` per purpose, made on first use: ``white(purpose, k)``."""
+    """One :class:`WhiteSequence` per purpose, made on first use: ``white(purpose, k)``. The purposes in
+    ``noise`` are the block's noise, which the batch's nominal run does not have (``BlockContext.quiet``); the
+    others (a fault's extra noise) every run draws."""
 
-    def __init__(self, ctx: BlockContext):
+    def __init__(self, ctx: BlockContext, noise: tuple[str, ...] = ()):
         self.ctx = ctx
+        self.noise = noise
         self._seqs: dict[str, WhiteSequence] = {}
 
     def __call__(self, purpose: str, k: int) -> np.ndarray:
         seq = self._seqs.get(purpose)
         if seq is None:
-            seq = self._seqs[purpose] = WhiteSequence(self.ctx, purpose)
+            quiet = self.ctx.quiet if purpose in self.noise else None
+            seq = self._seqs[purpose] = WhiteSequence(self.ctx, purpose, quiet)
         return seq(k)
 
 
@@ -388,7 +405,7 @@ class Sensor(Block):
         self._filtered = self.time_constant > 0
         self._a = compact(np.exp(-ts / np.where(self._filtered, self.time_constant, 1.0)) * self._filtered)
         self.line = DelayLine(self.delay, ts)
-        self._white = WhiteSequences(ctx)
+        self._white = WhiteSequences(ctx, noise=("noise",))
         self._memo = StepMemo()
         self._noise_on = bool(ctx.noise) and bool(np.any(self.noise > 0))
         self.faults = SignalFaults(
@@ -548,7 +565,8 @@ class FusedSensors(FusedBlocks):
     def __init__(self, members):
         super().__init__(members)
         self._bank = _SensorBank(self.members)
-        self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "noise", self.n_runs)
+        self._white = WhiteBank([b.ctx if b._noise_on else None for b in self.members], "noise", self.n_runs,
+                                self.members[0].ctx.quiet)
         self._memo = StepMemo()
         self._ones = np.ones((len(self.members), self.n_runs), dtype=bool)
         self._value = np.empty((len(self.members), self.n_runs))
