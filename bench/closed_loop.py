@@ -8,7 +8,7 @@ every sensor at 50 Hz (a variant of the data); then the pseudo-linear assessment
 memory against runs, and the machine's arithmetic. See :mod:`fes.bench`.
 
 Usage: ``python bench/closed_loop.py [--runs 1024 4096] [--duration 60] [--workers 2] [--hand-duration 10]
-[--sensor-rate 50]``
+[--sensor-rate 50] [--rounds 3]`` (``--rounds``: JSBSim and the closed loop flown in turn, medians).
 """
 
 import argparse
@@ -27,9 +27,11 @@ def main(argv=None):
     ap.add_argument("--memory-runs", type=int, nargs="*", default=[64, 256, 1024, 4096])
     ap.add_argument("--skip", nargs="*", default=[])
     ap.add_argument("--sensor-rate", type=float, default=None)
+    ap.add_argument("--rounds", type=int, default=1)
     args = ap.parse_args(argv)
     report = bench.run(args.runs, args.duration, args.workers, args.hand_duration, args.memory_runs, args.skip,
-                       progress=lambda m: print(m, file=sys.stderr, flush=True), sensor_rate=args.sensor_rate)
+                       progress=lambda m: print(m, file=sys.stderr, flush=True), sensor_rate=args.sensor_rate,
+                       rounds=args.rounds)
     print(json.dumps(report, indent=2))
 
 

@@ -74,6 +74,8 @@ def register(sub) -> None:
                                                              "machine"], help="measurements to leave out")
     p.add_argument("--sensor-rate", type=float, default=None, metavar="HZ",
                    help="also fly the closed loop with every sensor sampled at HZ (a variant of the data, e.g. 50)")
+    p.add_argument("--rounds", type=int, default=1,
+                   help="fly JSBSim and the closed loop in turn this many times; medians (default 1)")
     p.add_argument("--json", action="store_true", help="print the JSON only")
     p.set_defaults(func=_main)
 
@@ -476,26 +478,51 @@ def environment() -> dict:
     return env
 
 
+def _median_round(results: list[dict]) -> dict:
+    """The round whose ``flight_seconds_per_second`` is the median (the lower of the middle two), with every
+    round's rate in ``round_rates``; an error where no round has a rate."""
+    ok = [r for r in results if "flight_seconds_per_second" in r]
+    if not ok:
+        return results[0]
+    rates = [r["flight_seconds_per_second"] for r in ok]
+    mid = dict(ok[int(np.argsort(rates)[(len(rates) - 1) // 2])])
+    if len(results) > 1:
+        mid["round_rates"] = rates
+    return mid
+
+
 def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_runs=(64, 256, 1024), skip=(),
-        progress=None, sensor_rate: float | None = None) -> dict:
-    """Every measurement; the JSON object ``fes bench --json`` prints."""
+        progress=None, sensor_rate: float | None = None, rounds: int = 1) -> dict:
+    """Every measurement; the JSON object ``fes bench --json`` prints. The closed loop and JSBSim are flown in
+    ``rounds`` alternating rounds (medians)."""
     workers = workers or os.cpu_count() or 1
     say = progress or (lambda msg: None)
     report = {"benchmark": "fes bench", "scenario": SCENARIO, "environment": environment(), "measurements": []}
-    js = None
-    if "jsbsim" not in skip:
-        say("JSBSim A320 ...")
-        try:
-            js = jsbsim(duration, workers)
-        except Exception as exc:  # JSBSim is in the bench extra
-            js = {"error": f"{type(exc).__name__}: {exc}"}
+    # Rounds of JSBSim then FES at every size, so that a drift of the machine's speed falls on both alike; the
+    # figures are the medians over rounds, the ratio the median of each round's ratio.
+    peers, flights = [], {n: [] for n in runs}
+    for r in range(rounds):
+        tag = f" (round {r + 1} of {rounds})" if rounds > 1 else ""
+        if "jsbsim" not in skip:
+            say(f"JSBSim A320{tag} ...")
+            try:
+                peers.append(jsbsim(duration, workers, repeats=3 if rounds == 1 else 1))
+            except Exception as exc:  # JSBSim is in the bench extra
+                peers.append({"error": f"{type(exc).__name__}: {exc}"})
+        for n in runs:
+            say(f"closed loop, {n} runs x {duration:g} s{tag} ...")
+            flights[n].append(closed_loop(n, duration, workers))
+    js = _median_round(peers) if peers else None
     for n in runs:
-        say(f"closed loop, {n} runs x {duration:g} s ...")
-        fes = closed_loop(n, duration, workers)
+        fes = _median_round(flights[n])
         m = {"measurement": "closed_loop", "flight_seconds_per_second": fes["flight_seconds_per_second"],
              "fes": fes, "peer": js, "targets": {"min": 10.0, "goal": 30.0}}  # fmt: skip
         if js and "flight_seconds_per_second" in js:
-            m["ratio"] = fes["flight_seconds_per_second"] / js["flight_seconds_per_second"]
+            ratios = [f["flight_seconds_per_second"] / p["flight_seconds_per_second"]
+                      for f, p in zip(flights[n], peers)]
+            m["ratio"] = float(np.median(ratios))
+            if rounds > 1:
+                m["round_ratios"] = ratios
             m["targets"]["met"] = m["ratio"] >= 10.0
         report["measurements"].append(m)
         if sensor_rate:
@@ -550,9 +577,11 @@ def _main(args) -> int:
 
     if any(n < 1 for n in args.runs) or args.duration <= 0:
         raise UsageError("--runs must be >= 1 and --duration > 0")
+    if args.rounds < 1:
+        raise UsageError(f"--rounds must be >= 1, not {args.rounds}")
     say = None if args.json else (lambda msg: print(msg, file=sys.stderr, flush=True))
     report = run(args.runs, args.duration, args.workers, args.hand_duration, args.memory_runs, args.skip, say,
-                 args.sensor_rate)
+                 args.sensor_rate, args.rounds)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
