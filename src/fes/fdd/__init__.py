@@ -11,21 +11,19 @@ Public API (version :data:`API_VERSION`): :class:`Design`, :class:`ScalarDesign`
 (``fdd.statespace``) run designs in a simulation graph.
 """
 
-from .api import (
-    API_VERSION,
-    AlarmClass,
-    Design,
-    DesignBlock,
-    DesignContext,
-    DesignError,
-    DesignFailure,
-    ScalarDesign,
-    Setting,
-)
-from .bus import Bus, BusSignal
-from .evaluation import AdaptiveThreshold, Cusum, Latch, ThresholdConfirm
-from .registry import available_designs, design_from_spec, design_record, load_design_class, register_design
-from .statespace import StateSpaceDesign, StateSpaceDesignBlock, StateSpaceFilter, load_statespace, save_statespace
+from .._lazy import attach
+
+__getattr__, __dir__, _exported = attach(__name__, {
+    ".api": ["API_VERSION", "AlarmClass", "Design", "DesignBlock", "DesignContext", "DesignError", "DesignFailure",
+             "ScalarDesign", "Setting"],
+    ".bus": ["Bus", "BusSignal"],
+    ".evaluation": ["AdaptiveThreshold", "Cusum", "Latch", "ThresholdConfirm"],
+    ".registry": ["available_designs", "design_from_spec", "design_record", "load_design_class",
+                  "register_design"],
+    ".statespace": ["StateSpaceDesign", "StateSpaceDesignBlock", "StateSpaceFilter", "load_statespace",
+                    "save_statespace"],
+})
+__all__ = [*_exported, "check_design"]
 
 
 def check_design(*args, **kwargs):
@@ -33,12 +31,3 @@ def check_design(*args, **kwargs):
     from .conformance import check_design as run
 
     return run(*args, **kwargs)
-
-
-__all__ = [
-    "API_VERSION", "AlarmClass", "Design", "DesignBlock", "DesignContext", "DesignError", "DesignFailure",
-    "ScalarDesign", "Setting", "Bus", "BusSignal", "AdaptiveThreshold", "Cusum", "Latch", "ThresholdConfirm",
-    "available_designs", "design_from_spec", "design_record", "load_design_class", "register_design",
-    "StateSpaceDesign", "StateSpaceDesignBlock", "StateSpaceFilter", "load_statespace", "save_statespace",
-    "check_design",
-]

@@ -28,7 +28,10 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..errors import FesError, UsageError
-from .api import Design
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the API (numba's kernels) is imported where a design is looked at, not for the CLI's options
+    from .api import Design
 
 ENTRY_POINT_GROUP = "fes.designs"
 
@@ -42,6 +45,8 @@ _builtins_loaded = False
 
 def register_design(cls: type[Design]) -> type[Design]:
     """Class decorator: make ``cls`` a built-in design under ``cls.name``."""
+    from .api import Design
+
     if not (isinstance(cls, type) and issubclass(cls, Design)) or not cls.name:
         raise TypeError(f"{cls!r} is not a Design subclass with a name")
     other = _BUILTIN.get(cls.name)
@@ -192,6 +197,8 @@ def _import_file(path: str, mtime_ns: int):
 
 
 def _attribute(module, attr: str, spec: str):
+    from .api import Design
+
     obj = module
     for part in attr.split("."):
         if not part or not hasattr(obj, part):
@@ -204,6 +211,8 @@ def _attribute(module, attr: str, spec: str):
 
 
 def _checked(obj, spec: str) -> type[Design]:
+    from .api import Design
+
     if not (isinstance(obj, type) and issubclass(obj, Design)):
         raise UsageError(f"design {spec!r} is {obj!r}, not a subclass of fes.fdd.Design")
     return obj

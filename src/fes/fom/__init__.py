@@ -10,10 +10,11 @@ requirement in the performance and robustness matrix and rank the designs (:mod:
 >>> a.runs["hinf_global"].detection_time
 """
 
-from .assessment import Assessment, assess
-from .events import DesignRuns, score_design
-from .results import CampaignResults, ResultsError, load
-from .stats import clopper_pearson, poisson_upper, time_stats
+from .._lazy import attach
 
-__all__ = ["Assessment", "assess", "DesignRuns", "score_design", "CampaignResults", "ResultsError", "load",
-           "clopper_pearson", "poisson_upper", "time_stats"]
+__getattr__, __dir__, __all__ = attach(__name__, {
+    ".assessment": ["Assessment", "assess"],
+    ".events": ["DesignRuns", "score_design"],
+    ".results": ["CampaignResults", "ResultsError", "load"],
+    ".stats": ["clopper_pearson", "poisson_upper", "time_stats"],
+})

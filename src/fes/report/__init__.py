@@ -4,6 +4,6 @@
 >>> build_report("results.h5", "fes-report")
 """
 
-from .build import ReportFiles, build_report
+from .._lazy import attach
 
-__all__ = ["ReportFiles", "build_report"]
+__getattr__, __dir__, __all__ = attach(__name__, {".build": ["ReportFiles", "build_report"]})
