@@ -9,7 +9,7 @@
         first flag raised in each run against the situation).</description>
       <parameter name="samples" value="50"/>
       <parameter name="seed" value="747"/>
-      <parameter name="chunk_size" value="25"/>
+      <parameter name="chunk_size" value="50"/>
       <parameter name="masking_time" value="100" unit="s"/>
       <parameter name="log" value="b747.altitude b747_altitude_command.y act_b747_elevator.surface sen_b747_elevator.measured b747_allocation.primary"/>
       <parameter name="decimation" value="25"/>
