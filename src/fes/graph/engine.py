@@ -146,6 +146,9 @@ class Engine:
                 self._slices[name] = slice(offset, offset + b.n_states)
                 offset += b.n_states
         self.n_states = offset
+        #: a block whose columns are the whole state gets the state array itself, not a view (the same object
+        #: in its output and RK4 calls: RCAM's kernel tells its own step by it)
+        self._whole = slice(0, offset)
         # Blocks that integrate themselves (Block.integrate): their inputs and outputs are all held over
         # the step, so their RK4 needs nothing from the stage passes and the stage passes nothing from it.
         stage_ports = base.stage_ports
@@ -420,7 +423,8 @@ class Engine:
                     for key, p in keys:
                         sig[key] = out[p]
                 continue
-            out = output(t, x[:, sl] if sl is not None else None, z[name], {p: sig[src] for p, src in inputs})
+            xs = None if sl is None else x if sl == self._whole else x[:, sl]
+            out = output(t, xs, z[name], {p: sig[src] for p, src in inputs})
             if check:
                 self._check_outputs(self.graph.blocks[name], [p for _, p in outs], out)
             for key, p in outs:
@@ -435,7 +439,7 @@ class Engine:
         blocks = self.graph.blocks
         for name, sl in own_rk4:
             b = blocks[name]
-            xs = b.integrate(t, self.h, x[:, sl], z[name], self._u(name, sig))
+            xs = b.integrate(t, self.h, x if sl == self._whole else x[:, sl], z[name], self._u(name, sig))
             if xs is None:  # the block declined this step: the engine's RK4 of its columns alone
                 xs = self._rk4(t, x, z, sig, (), [(name, sl)])[:, sl]
             x_next[:, sl] = xs

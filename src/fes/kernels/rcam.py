@@ -17,6 +17,7 @@ the run index last (:data:`N_WORK` rows, :func:`fes.kernels.row_length` columns)
 from __future__ import annotations
 
 import math
+import operator
 
 import numpy as np
 
@@ -630,9 +631,20 @@ class RcamKernel:
         wind, gust, rates = self._winds(u)
         prepare(n, np.ascontiguousarray(x, dtype=float), wind, gust, rates, self.K, self.KT, self._work)
 
-    @staticmethod
-    def _key(t, x, u):
-        return (t, x.__array_interface__["data"][0], x.shape, x.strides, tuple(id(v) for v in u.values()))
+    def _prepared(self, t, x, u) -> bool:
+        """Whether the work array holds the step at ``t``, ``x``, ``u`` (the output call's): the same time, the
+        same input arrays, and ``x`` the same array or a view of the same memory (the engine never writes into
+        a state or a signal; the object test first, since ``__array_interface__`` costs some 1.5 us)."""
+        memo, self._memo = self._memo, None
+        if memo is None or memo[0] != t:
+            return False
+        kept_x, kept_u = memo[1], memo[2]
+        if len(kept_u) != len(u) or not all(map(operator.is_, kept_u, u.values())):
+            return False
+        if x is kept_x:
+            return True
+        a, b = x.__array_interface__, kept_x.__array_interface__
+        return (a["data"], a["shape"], a["strides"], a["typestr"]) == (b["data"], b["shape"], b["strides"], b["typestr"])
 
     def outputs(self, t, x, u) -> dict:
         self._prepare(x, u)
@@ -640,8 +652,9 @@ class RcamKernel:
         # apart (512 or 2,048 runs) would share cache sets (the outputs took 90 ns a run instead of 40)
         out = np.empty((25, self._work.shape[1]))
         outputs(self.n, np.ascontiguousarray(x, dtype=float), self._rows, out, self._work)
-        # keep the inputs alive with the key, so their ids cannot be reused by other arrays meanwhile
-        self._memo = (self._key(t, x, u), tuple(u.values()), x)
+        # the step's time, inputs and state, for the RK4 step's call (kept alive: no other array can take
+        # their place at the same address meanwhile)
+        self._memo = (t, x, tuple(u.values()))
         n = self.n
         return {name: out[j, :n] for j, name in self._names}
 
@@ -657,8 +670,7 @@ class RcamKernel:
         return xdot
 
     def rk4_step(self, t, h, x, u) -> np.ndarray:
-        memo, self._memo = self._memo, None
-        if memo is None or memo[0] != self._key(t, x, u):  # else the output call prepared this very step
+        if not self._prepared(t, x, u):  # else the output call prepared this very step
             self._prepare(x, u)
         x_next = np.empty((self.n, 14))
         rk4_step(self.n, self.K, self.KT, float(h), x_next, self._work)
