@@ -100,6 +100,14 @@ def test_rcam_kernel_matches_numpy(per_run):
     # without the output call, the step evaluates its state itself: the same bits
     again = kr.RcamKernel(c, n).rk4_step(0.0, h, x, ports)
     np.testing.assert_array_equal(again, step)
+    # the output call's evaluation serves the step of the same state (a view of its memory too), not another
+    kernel.outputs(0.0, x, ports)
+    np.testing.assert_array_equal(kernel.rk4_step(0.0, h, x[:, :], ports), step)
+    other = x * (1.0 + 1e-3)
+    kernel.outputs(0.0, x, ports)
+    np.testing.assert_array_equal(kernel.rk4_step(0.0, h, other, ports),
+                                  kr.RcamKernel(c, n).rk4_step(0.0, h, other, ports))
+    assert not np.array_equal(kernel.rk4_step(0.0, h, other, ports), step)
 
 
 def test_rcam_constant_density_matches_numpy():

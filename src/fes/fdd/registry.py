@@ -26,9 +26,9 @@ import sys
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import FesError, UsageError
-from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # the API (numba's kernels) is imported where a design is looked at, not for the CLI's options
     from .api import Design

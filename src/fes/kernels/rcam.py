@@ -634,7 +634,7 @@ class RcamKernel:
     def _prepared(self, t, x, u) -> bool:
         """Whether the work array holds the step at ``t``, ``x``, ``u`` (the output call's): the same time, the
         same input arrays, and ``x`` the same array or a view of the same memory (the engine never writes into
-        a state or a signal; the object test first, since ``__array_interface__`` costs some 1.5 us)."""
+        a state or a signal; the object test first, since ``__array_interface__`` costs microseconds)."""
         memo, self._memo = self._memo, None
         if memo is None or memo[0] != t:
             return False
@@ -644,7 +644,7 @@ class RcamKernel:
         if x is kept_x:
             return True
         a, b = x.__array_interface__, kept_x.__array_interface__
-        return (a["data"], a["shape"], a["strides"], a["typestr"]) == (b["data"], b["shape"], b["strides"], b["typestr"])
+        return all(a[k] == b[k] for k in ("data", "shape", "strides", "typestr"))
 
     def outputs(self, t, x, u) -> dict:
         self._prepare(x, u)
