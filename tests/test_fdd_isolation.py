@@ -82,6 +82,15 @@ def test_a_hanging_design_is_stopped_after_its_timeout():
     assert not d._proc.is_alive()
 
 
+def test_the_start_has_its_own_timeout(tmp_path):
+    """A worker has a minute to start (importing FES on a loaded machine takes seconds), whatever the steps'
+    timeout; a design whose module never finishes importing is stopped after the start's own timeout."""
+    slow = tmp_path / "slow.py"
+    slow.write_text("import time\n\ntime.sleep(60)\n")
+    with pytest.raises(UsageError, match="no answer to start within 0.5 s; the worker was stopped"):
+        IsolatedDesign(f"{slow}:Slow", timeout=30, start_timeout=0.5)
+
+
 def test_a_design_that_cannot_be_loaded_is_a_usage_error():
     with pytest.raises(UsageError, match="in a worker process: UsageError: no design named 'no_such'"):
         IsolatedDesign("no_such", timeout=30)

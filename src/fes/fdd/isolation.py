@@ -85,6 +85,10 @@ def unpack(data: bytes) -> tuple[dict, list[np.ndarray]]:
 # -- the parent's side -----------------------------------------------------------------------------------------
 
 
+#: the least time (s) a worker has to start (see :class:`IsolatedDesign`'s ``start_timeout``)
+START_TIMEOUT = 60.0
+
+
 class IsolatedDesign(Design):
     """A design running in a worker process, with the declarations the worker reported.
 
@@ -95,7 +99,10 @@ class IsolatedDesign(Design):
     base_dir:
         Folder relative file specs are taken from.
     timeout:
-        Seconds the worker has to start, to reset and for each step before it is killed.
+        Seconds the worker has to reset and for each step before it is killed.
+    start_timeout:
+        Seconds it has to start: a new process importing FES, numpy and the design's module, which takes a few
+        seconds on a loaded machine (default: the larger of ``timeout`` and :data:`START_TIMEOUT`).
     memory_limit:
         Address-space limit of the worker in bytes (``None``: no limit).
     """
@@ -103,9 +110,11 @@ class IsolatedDesign(Design):
     #: what the design in the worker does with noise is not known here
     quiet_runs = False
 
-    def __init__(self, spec: str, base_dir=None, timeout: float = 60.0, memory_limit: int | None = None):
+    def __init__(self, spec: str, base_dir=None, timeout: float = 60.0, memory_limit: int | None = None,
+                 start_timeout: float | None = None):
         self.spec = spec
         self.timeout = float(timeout)
+        start_timeout = max(self.timeout, START_TIMEOUT) if start_timeout is None else float(start_timeout)
         ctx = mp.get_context("spawn")
         self._conn, child = ctx.Pipe(duplex=True)
         self._proc = ctx.Process(target=_serve, args=(child, spec, str(base_dir) if base_dir else None,
@@ -114,7 +123,7 @@ class IsolatedDesign(Design):
         child.close()
         self._finalizer = weakref.finalize(self, _stop, self._proc, self._conn)
         try:
-            header, _ = self._receive(what="start")
+            header, _ = self._receive(what="start", timeout=start_timeout)
         except WorkerError as exc:
             self.close()
             raise UsageError(f"design {spec!r} in a worker process: {exc}") from None
@@ -166,10 +175,11 @@ class IsolatedDesign(Design):
             raise DesignRaised(str(reply["error"]))
         return out
 
-    def _receive(self, what: str):
-        if not self._conn.poll(self.timeout):
+    def _receive(self, what: str, timeout: float | None = None):
+        timeout = self.timeout if timeout is None else timeout
+        if not self._conn.poll(timeout):
             self.close()
-            raise WorkerTimeout(f"no answer to {what} within {self.timeout:g} s; the worker was stopped")
+            raise WorkerTimeout(f"no answer to {what} within {timeout:g} s; the worker was stopped")
         try:
             data = self._conn.recv_bytes(MAX_MESSAGE)
             return unpack(data)
