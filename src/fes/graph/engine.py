@@ -147,8 +147,12 @@ class Engine:
                 offset += b.n_states
         self.n_states = offset
         #: a block whose columns are the whole state gets the state array itself, not a view (the same object
-        #: in its output and RK4 calls: RCAM's kernel tells its own step by it)
+        #: in its output and RK4 calls: RCAM's kernel tells its own step by it); its slice is this object, so
+        #: that the step's calls tell it by identity
         self._whole = slice(0, offset)
+        for name, sl in self._slices.items():
+            if sl == self._whole:
+                self._slices[name] = self._whole
         # Blocks that integrate themselves (Block.integrate): their inputs and outputs are all held over
         # the step, so their RK4 needs nothing from the stage passes and the stage passes nothing from it.
         stage_ports = base.stage_ports
@@ -423,7 +427,7 @@ class Engine:
                     for key, p in keys:
                         sig[key] = out[p]
                 continue
-            xs = None if sl is None else x if sl == self._whole else x[:, sl]
+            xs = None if sl is None else x if sl is self._whole else x[:, sl]
             out = output(t, xs, z[name], {p: sig[src] for p, src in inputs})
             if check:
                 self._check_outputs(self.graph.blocks[name], [p for _, p in outs], out)
@@ -439,7 +443,7 @@ class Engine:
         blocks = self.graph.blocks
         for name, sl in own_rk4:
             b = blocks[name]
-            xs = b.integrate(t, self.h, x if sl == self._whole else x[:, sl], z[name], self._u(name, sig))
+            xs = b.integrate(t, self.h, x if sl is self._whole else x[:, sl], z[name], self._u(name, sig))
             if xs is None:  # the block declined this step: the engine's RK4 of its columns alone
                 xs = self._rk4(t, x, z, sig, (), [(name, sl)])[:, sl]
             x_next[:, sl] = xs
