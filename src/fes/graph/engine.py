@@ -547,7 +547,10 @@ class _Recorder:
     of 4 KiB, all of those lines would fall in one set of the L1 cache and evict each other.
     """
 
-    BLOCK = 32
+    #: samples per block: 16 float32 are a cache line of a run's log. With 2,048 runs and 54 signals the copy of
+    #: a block took 145 us a sample against 215 with 32 (the staged block, 7 MB instead of 14, stays nearer in
+    #: the caches); the same with 512 runs
+    BLOCK = 16
     _LINE = 16  # float32 per 64-byte cache line
 
     def __init__(self, shapes: Mapping[str, tuple[int, ...]], n_runs: int, n_log: int):
