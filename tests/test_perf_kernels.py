@@ -73,6 +73,8 @@ def test_rcam_kernel_matches_numpy(per_run):
         c = c.at(mass=rng.uniform(1.0e5, 1.5e5, n), xcg=rng.uniform(0.15, 0.31, n))
         c = c.replace(cd0=rng.uniform(0.12, 0.14, n), density_model="isa")
     wind, gust, rates = rng.normal(0, 5, (n, 3)), rng.normal(0, 3, (n, 3)), rng.normal(0, 0.02, (n, 3))
+    x[1, 8] += 3.0e5  # a heading beyond the fast sin and cos's domain (fes.kernels.elementary): the library's
+    x[2, 1] = 2.0 * x[2, 0]  # a sideslip of some 60 degrees, beyond the fast asin's
     ev = rcam.evaluate(x, u, c, wind, gust, rates)
     K = kr.pack(c, n)
     assert K.shape[0] == (n if per_run else 1)
@@ -85,7 +87,8 @@ def test_rcam_kernel_matches_numpy(per_run):
     ref = rcam.outputs(x, u, c, wind, gust, rates)
     for name in kr._STATE_PORTS + kr.AIR_DATA_ROWS:
         assert _rel(got[name], ref[name]) < 1e-12, name
-    # the step's own evaluation over runs starts its series with zero steps: the library's values, bit for bit
+    # the step's own evaluation over runs (vectorised, the runs outside the fast functions' domains again one
+    # by one) starts its series with zero steps: the values of the evaluation one run at a time, bit for bit
     np.testing.assert_array_equal(kernel._work[kr._W_K1:kr._W_K1 + 14, :n].T, xdot)
     # the fused RK4 step against RK4 written out with the numpy derivative
     h = 0.01

@@ -3,11 +3,11 @@
 Every expression below follows :func:`fes.aircraft.rcam.evaluate` term by term and in the same order of
 operations, except that a division by a per-run constant (mass, weight, chord, engine time constant, ...) or
 by a value used several times (the airspeed, cos(theta)) is a multiplication by its reciprocal (a division
-costs some ten multiplications), and that the RK4 stages take the library's sin, cos, atan2, asin and power
-at their states from the step's by short series (see "the model over runs" below): the two differ by a few
-ulp, where numpy's and the C library's ``sin``, ``arctan2``, ``power`` round differently, at those
-reciprocals and by the series (``tests/test_perf_kernels.py`` holds them to 1e-12 relative per evaluation).
-Change both together.
+costs some ten multiplications), that sin, cos, atan2 and asin are :mod:`.elementary`'s (within an ulp or
+two of the C library's, in loops that vectorise), and that the RK4 stages take those and the power at their
+states from the step's by short series (see "the model over runs" below): the two differ by a few ulp, where
+numpy's and these functions round differently, at those reciprocals and by the series
+(``tests/test_perf_kernels.py`` holds them to 1e-12 relative per evaluation). Change both together.
 
 Constants travel as one table ``K`` of shape (R, N_CONST): R = 1 where every run shares the aircraft, else one
 row per run (:func:`pack`), and, for the loops over runs, transposed with a column per run (``KT``). Inputs
@@ -22,6 +22,7 @@ import operator
 import numpy as np
 
 from ..aircraft import atmosphere as _atm
+from . import elementary as _el
 from . import jit, row_length
 
 # -- the constants table ---------------------------------------------------------------------------------------
@@ -137,10 +138,10 @@ _SMALL_STEP = 0.02
 
 @jit(inline=True)
 def _attitude(x, trig):
-    """``trig`` (6,) = sin and cos of phi, theta, psi of state ``x``."""
-    trig[0], trig[1] = math.sin(x[6]), math.cos(x[6])
-    trig[2], trig[3] = math.sin(x[7]), math.cos(x[7])
-    trig[4], trig[5] = math.sin(x[8]), math.cos(x[8])
+    """``trig`` (6,) = sin and cos of phi, theta, psi of state ``x`` (:mod:`.elementary`)."""
+    trig[0], trig[1] = _el.sin_cos(x[6])
+    trig[2], trig[3] = _el.sin_cos(x[7])
+    trig[4], trig[5] = _el.sin_cos(x[8])
 
 
 @jit(inline=True)
@@ -287,10 +288,10 @@ def _evaluate(x, ctl, wind, gust, rates, K, run, xdot, aux, trig):
 
     va_sq = ua * ua + va * va + wa * wa
     tas = math.sqrt(va_sq)
-    alpha = math.atan2(wa, ua)
+    alpha = _el.atan2(wa, ua)
     inv_tas = 1.0 / tas
     s_beta = min(max(va * inv_tas, -1.0), 1.0)
-    beta = math.asin(s_beta)
+    beta = _el.asin(s_beta)
     if K[run, DENSITY_CONSTANT] != 0.0:
         rho, pressure = K[run, RHO0], math.nan
     else:
@@ -372,22 +373,23 @@ def outputs(n, x, rows, out, work):
         if want_path:
             vn, ve, vd = K1[9, i], K1[10, i], -K1[11, i]
             horizontal = math.hypot(vn, ve)
-            out[22, i] = math.atan2(-vd, horizontal)
-            out[23, i] = math.atan2(ve, vn)
+            out[22, i] = _el.atan2(-vd, horizontal)
+            out[23, i] = _el.atan2(ve, vn)
             out[24, i] = math.sqrt(horizontal * horizontal + vd * vd)
 
 
 # -- the model over runs: the step's evaluation and the RK4 stages -----------------------------------------------
 #
-# A step evaluates the model at its state with the library's sin, cos, atan2, asin and power (:func:`prepare`,
-# which keeps those values, ``base``); inside the step the state moves little, so the RK4 stages take them
+# A step evaluates the model at its state (:func:`prepare`: sin, cos, atan2 and asin by :mod:`.elementary`
+# in a loop that vectorises, :func:`_base`, the ISA power by the library's; it keeps those values, ``base``);
+# inside the step the state moves little, so the RK4 stages take them
 # from the step's by short series: the attitude's sin and cos by the angle sums (:func:`_shift_series`),
 # alpha by atan2's difference formula, beta by asin's, the ISA pressure by the binomial series of its power
 # law. With no library call left, an evaluation is two loops over runs that the compiler vectorises (the run
 # index innermost: states, inputs and constants transposed into rows, KT (N_CONST, m)). A run whose step is too
-# large for a series (a flag per run) is evaluated again with the library, on its own (:func:`_stage_fallback`).
+# large for a series (a flag per run) is evaluated again as one run, on its own (:func:`_stage_fallback`).
 # The same loops evaluate the step's own state, from which the series start with zero steps and give the
-# library's values exactly.
+# base values exactly.
 
 #: the largest alpha and beta steps (rad) and ISA temperature ratio step over which the stages use series:
 #: their first omitted terms are then below 1e-20
@@ -503,7 +505,7 @@ def _stage_dynamics(lo, hi, XS, W, CT, KT, S, XD):
 
 @jit
 def _stage_fallback(lo, hi, XS, W, CT, K, S, XD):
-    """The runs of a stage that :func:`_stage` marked: :func:`_evaluate` with the library's functions."""
+    """The runs of a stage that :func:`_stage` marked: :func:`_evaluate`, one run at a time."""
     shared = K.shape[0] == 1
     xs, ctl, wind, gust, rates = np.empty(14), np.empty(8), np.empty(3), np.empty(3), np.empty(3)
     trig, aux, xdot = np.empty(6), np.empty(N_AUX), np.empty(14)
@@ -526,35 +528,71 @@ def _stage_fallback(lo, hi, XS, W, CT, K, S, XD):
 
 
 @jit
+def _base(n, X0, W, B, ok_):
+    """The step's values the stages start from (``B``, :data:`N_BASE` rows; the atmosphere's apart) at the state
+    ``X0`` and winds ``W`` (rows, the run index innermost), by :mod:`.elementary`'s functions in a loop that
+    vectorises; ``ok_`` 0.0 for a run outside their domains (:func:`_base_one` evaluates it again)."""
+    u_, v_, w_, phi_, th_, psi_ = X0[0], X0[1], X0[2], X0[6], X0[7], X0[8]
+    wn_, we_, wd_, gu_, gv_, gw_ = W[0], W[1], W[2], W[3], W[4], W[5]
+    o_sphi, o_cphi, o_sth, o_cth, o_spsi, o_cpsi = B[0], B[1], B[2], B[3], B[4], B[5]
+    o_alpha, o_ua, o_wa, o_sb, o_cb, o_beta = B[B_ALPHA], B[B_UA], B[B_WA], B[B_SB], B[B_CB], B[B_BETA]
+    for i in range(n):
+        phi, th, psi = phi_[i], th_[i], psi_[i]
+        sphi, cphi = _el.sincos(phi)
+        sth, cth = _el.sincos(th)
+        spsi, cpsi = _el.sincos(psi)
+        rot = _rotation(sphi, cphi, sth, cth, spsi, cpsi)
+        ua, va, wa = _air_velocity(u_[i], v_[i], w_[i], rot, wn_[i], we_[i], wd_[i], gu_[i], gv_[i], gw_[i])
+        inv_tas = 1.0 / math.sqrt(ua * ua + va * va + wa * wa)
+        s_beta = min(max(va * inv_tas, -1.0), 1.0)
+        o_sphi[i], o_cphi[i], o_sth[i], o_cth[i], o_spsi[i], o_cpsi[i] = sphi, cphi, sth, cth, spsi, cpsi
+        o_alpha[i] = _el.atan2_fast(wa, ua)
+        o_ua[i], o_wa[i] = ua, wa
+        o_sb[i], o_cb[i], o_beta[i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), _el.asin_small(s_beta)
+        ok = (_el.sin_cos_ok(phi) & _el.sin_cos_ok(th) & _el.sin_cos_ok(psi) & _el.atan2_ok(wa, ua)
+              & _el.asin_ok(s_beta))
+        ok_[i] = 1.0 if ok else 0.0
+
+
+@jit(inline=True)
+def _base_one(i, X0, W, B):
+    """:func:`_base` of run ``i`` with :mod:`.elementary`'s functions that take the library outside their
+    domains (the values :func:`_evaluate` computes)."""
+    trig = _el.sin_cos(X0[6, i]) + _el.sin_cos(X0[7, i]) + _el.sin_cos(X0[8, i])
+    rot = _rotation(trig[0], trig[1], trig[2], trig[3], trig[4], trig[5])
+    ua, va, wa = _air_velocity(X0[0, i], X0[1, i], X0[2, i], rot, W[0, i], W[1, i], W[2, i], W[3, i], W[4, i],
+                               W[5, i])
+    inv_tas = 1.0 / math.sqrt(ua * ua + va * va + wa * wa)
+    s_beta = min(max(va * inv_tas, -1.0), 1.0)
+    for j in range(6):
+        B[j, i] = trig[j]
+    B[B_ALPHA, i] = _el.atan2(wa, ua)
+    B[B_UA, i], B[B_WA, i] = ua, wa
+    B[B_SB, i], B[B_CB, i], B[B_BETA, i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), _el.asin(s_beta)
+
+
+@jit
 def prepare(n, x, wind, gust, rates, K, KT, work):
     """A step's evaluation at its state ``x`` (n, 14) with winds (n, 3) and the controls in ``work``'s rows
-    (:data:`N_WORK`, m): the state and winds transposed into ``work``, the library's values there (``base``),
-    and the derivative (RCAM's first RK4 stage) and air data at ``x``, for :func:`outputs` and
+    (:data:`N_WORK`, m): the state and winds transposed into ``work``, the values the stages start from there
+    (``base``), and the derivative (RCAM's first RK4 stage) and air data at ``x``, for :func:`outputs` and
     :func:`rk4_step`."""
     X0, W, CT = work[_W_X0:_W_X0 + 14], work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8]
     S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
     shared = K.shape[0] == 1
     for i in range(n):
-        xi = x[i]
         for j in range(14):
-            X0[j, i] = xi[j]
+            X0[j, i] = x[i, j]
         for j in range(3):
             W[j, i], W[3 + j, i], W[6 + j, i] = wind[i, j], gust[i, j], rates[i, j]
-        sphi, cphi = math.sin(xi[6]), math.cos(xi[6])
-        sth, cth = math.sin(xi[7]), math.cos(xi[7])
-        spsi, cpsi = math.sin(xi[8]), math.cos(xi[8])
-        rot = _rotation(sphi, cphi, sth, cth, spsi, cpsi)
-        ua, va, wa = _air_velocity(xi[0], xi[1], xi[2], rot, wind[i, 0], wind[i, 1], wind[i, 2], gust[i, 0],
-                                   gust[i, 1], gust[i, 2])
-        inv_tas = 1.0 / math.sqrt(ua * ua + va * va + wa * wa)
-        s_beta = min(max(va * inv_tas, -1.0), 1.0)
-        B[0, i], B[1, i], B[2, i], B[3, i], B[4, i], B[5, i] = sphi, cphi, sth, cth, spsi, cpsi
-        B[B_ALPHA, i] = math.atan2(wa, ua)
-        B[B_UA, i], B[B_WA, i] = ua, wa
-        B[B_SB, i], B[B_CB, i], B[B_BETA, i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), math.asin(s_beta)
-        h = xi[11]
+    ok = S[S_OK]  # scratch here; the stage below writes its own flags
+    _base(n, X0, W, B, ok)
+    for i in range(n):  # the atmosphere (the library's power), and the runs outside the fast functions' domains
+        h = X0[11, i]
         B[B_P, i] = math.nan if K[0 if shared else i, DENSITY_CONSTANT] != 0.0 else _pressure(h)
         B[B_T, i] = _temperature(h)
+        if ok[i] == 0.0:
+            _base_one(i, X0, W, B)
     _stage(0, n, X0, X0, W, CT, KT, B, S, K1)
     _stage_fallback(0, n, X0, W, CT, K, S, K1)
 
@@ -592,7 +630,7 @@ class RcamKernel:
     """What :class:`fes.aircraft.rcam.RcamBlock` calls on the compiled path: outputs, derivative, RK4 step.
 
     The output call of a major step evaluates the model at ``x_k`` anyway (:func:`prepare`); what it leaves in
-    the work array (the derivative, the library's values the stages start from, the transposed inputs) serves
+    the work array (the derivative, the base values the stages start from, the transposed inputs) serves
     the RK4 step of the same step when that step sees the same time, state buffer and input arrays (the engine
     never writes into an array it handed out).
     """
