@@ -2,8 +2,9 @@
 
 The expressions follow :func:`~fes.aircraft.turbulence.dryden_scales`, ``_first_order``, ``_dryden_pair``,
 :func:`~fes.aircraft.turbulence.dryden_step` and :func:`~fes.aircraft.turbulence.dryden_output` term by term
-and in the same order of operations (``np.interp`` as numpy computes it, :func:`fes.kernels.interp.interp`), so the two paths differ only where
-numpy's and the C library's ``exp``, ``expm1`` and ``pow`` round differently in the last bit. Change both
+and in the same order of operations (``np.interp`` as numpy computes it, :func:`fes.kernels.interp.interp`),
+so the two paths differ only where numpy's ``exp``, ``expm1`` and ``pow`` and the kernel's
+(:mod:`.elementary`'s exponentials, the C library's ``pow``) round differently in the last bit. Change both
 together.
 """
 
@@ -14,7 +15,8 @@ import math
 import numpy as np
 
 from ..aircraft import turbulence as _t
-from . import jit
+from . import elementary as _el
+from . import jit, row_length
 from .interp import interp as _interp
 
 _FT = _t.FT
@@ -23,31 +25,18 @@ _SQRT3 = float(_t._SQRT3)
 _C2 = 1.0 - _SQRT3
 _PI = math.pi
 _TABLE_ALT = np.ascontiguousarray(_t._TABLE_ALTITUDE_FT, dtype=float)
-
-
-@jit(inline=True)
-def _phi1(x):
-    if abs(x) < 1e-6:
-        return 1.0 - x / 2.0 + x * x / 6.0
-    return -math.expm1(-x) / x
-
-
-@jit(inline=True)
-def _chi(x):
-    if abs(x) < 1e-4:
-        return 0.5 - x / 6.0 + x * x / 24.0
-    return (x + math.expm1(-x)) / (x * x)
+_row_length = jit(inline=True)(row_length)
 
 
 @jit(inline=True)
 def _phi1_chi(x):
-    """``(_phi1(x), _chi(x))``, the one ``expm1(-x)`` computed once."""
-    if abs(x) < 1e-6:
-        return 1.0 - x / 2.0 + x * x / 6.0, 0.5 - x / 6.0 + x * x / 24.0
-    em = math.expm1(-x)
-    if abs(x) < 1e-4:
-        return -em / x, 0.5 - x / 6.0 + x * x / 24.0
-    return -em / x, (x + em) / (x * x)
+    """``(1 - exp(-x)) / x`` and ``(x - 1 + exp(-x)) / x^2`` (``_phi1`` and ``_chi``), the one ``expm1(-x)``
+    computed once, their series near 0 picked by selects, not branches (the loop over runs vectorises)."""
+    em = _el.expm1(-x)
+    ax = abs(x)
+    p1 = 1.0 - x / 2.0 + x * x / 6.0 if ax < 1e-6 else -em / x
+    ch = 0.5 - x / 6.0 + x * x / 24.0 if ax < 1e-4 else (x + em) / (x * x)
+    return p1, ch
 
 
 @jit(inline=True)
@@ -60,9 +49,10 @@ def _band_constants(table_sigma):
 
 
 @jit(inline=True)
-def _scales(altitude, w20, table_sigma, band, out):
-    """``dryden_scales`` of one altitude (m): out = sigma_u, sigma_v, sigma_w, L_u, L_v, L_w (SI). ``band``:
-    :func:`_band_constants`, which serve where ``min(h, 1000)`` is 1000 ft and ``max(h, 2000)`` is 2000 ft."""
+def _scales(altitude, w20, table_sigma, band, out, i):
+    """``dryden_scales`` of one altitude (m): column ``i`` of ``out`` (6, n) = sigma_u, sigma_v, sigma_w, L_u,
+    L_v, L_w (SI). ``band``: :func:`_band_constants`, which serve where ``min(h, 1000)`` is 1000 ft and
+    ``max(h, 2000)`` is 2000 ft."""
     h = max(altitude / _FT, _FLOOR)
     hl = min(h, 1000.0)
     if hl == 1000.0:
@@ -87,21 +77,22 @@ def _scales(altitude, w20, table_sigma, band, out):
         sw = sw_lo + (s_hi - sw_lo) * blend
         luv = luv_lo + (l_hi - luv_lo) * blend
         lw = lw_lo + (l_hi - lw_lo) * blend
-    out[0] = suv * _FT
-    out[1] = suv * _FT
-    out[2] = sw * _FT
-    out[3] = luv * _FT
-    out[4] = luv * _FT
-    out[5] = lw * _FT
+    out[0, i] = suv * _FT
+    out[1, i] = suv * _FT
+    out[2, i] = sw * _FT
+    out[3, i] = luv * _FT
+    out[4, i] = luv * _FT
+    out[5, i] = lw * _FT
 
 
 @jit(inline=True)
-def _pair(x1, x2, z, tau, tau_rot, dt, e, out):
-    """One exact step of a second-order Dryden filter and its rotational lag (``_dryden_pair`` and ``pair``)."""
+def _pair(x1, x2, z, tau, tau_rot, dt, e):
+    """One exact step of a second-order Dryden filter and its rotational lag (``_dryden_pair`` and ``pair``):
+    the new ``x1, x2, z``."""
     lam = 1.0 / tau
     mu = 1.0 / tau_rot
-    a = math.exp(-lam * dt)
-    e_mu = math.exp(-mu * dt)
+    a = _el.exp(-lam * dt)
+    e_mu = _el.exp(-mu * dt)
     ld = lam * dt
     d = (mu - lam) * dt
     p1, ch = _phi1_chi(d)
@@ -114,49 +105,76 @@ def _pair(x1, x2, z, tau, tau_rot, dt, e, out):
     phi32 = mu * _C2 * i0
     j = 1.0 - e_mu
     g3 = rt * (_SQRT3 * (j - mu * i0) + _C2 * (j - mu * i0 - mu * lam * i1))
-    out[0] = a * x1 + g1 * e
-    out[1] = a * ld * x1 + a * x2 + g2 * e
-    out[2] = phi31 * x1 + phi32 * x2 + e_mu * z + g3 * e
+    return a * x1 + g1 * e, a * ld * x1 + a * x2 + g2 * e, phi31 * x1 + phi32 * x2 + e_mu * z + g3 * e
 
 
 @jit
 def dryden_step(u, v, w, p, noise, tas, altitude, dt, wingspan, w20, table_sigma,
                 u_new, v_new, w_new, p_new, gust, rates):
     """:func:`fes.aircraft.turbulence.dryden_step` for every run: the filter states after the step and the
-    gusts (n, 3) and gust rates (n, 3) of the new state. ``wingspan`` is (1,) or (n,)."""
+    gusts (n, 3) and gust rates (n, 3) of the new state. ``wingspan`` is (1,) or (n,).
+
+    The filters run in a loop that vectorises (:func:`_filters`): the exponentials :mod:`.elementary`'s, the
+    run index innermost (the states, noise and scales transposed into rows first, the results back after);
+    the scales of each run's altitude (branches and a table look-up) in a loop of their own."""
     n = tas.shape[0]
-    sc = np.empty(6)
-    tmp = np.empty(3)
-    sqrt_dt = math.sqrt(dt)
-    band = _band_constants(table_sigma)
+    m = _row_length(n, 8)  # rows a multiple of 4 KiB apart would share the level-1 cache's sets
+    rows = np.empty((18, m))  # inputs: u, v (3), w (3), p, noise (4); the scales (6)
     for i in range(n):
-        b = wingspan[i] if wingspan.shape[0] > 1 else wingspan[0]
-        v_air = max(tas[i], 1.0)
-        _scales(altitude[i], w20, table_sigma, band, sc)
-        su, sv, sw, lu, lv, lw = sc[0], sc[1], sc[2], sc[3], sc[4], sc[5]
+        rows[0, i], rows[7, i] = u[i], p[i]
+        for j in range(3):
+            rows[1 + j, i], rows[4 + j, i] = v[i, j], w[i, j]
+        for j in range(4):
+            rows[8 + j, i] = noise[i, j]
+    band = _band_constants(table_sigma)
+    scales = rows[12:]
+    for i in range(n):
+        _scales(altitude[i], w20, table_sigma, band, scales, i)
+    out = np.empty((14, m))  # u, v (3), w (3), p, gust (3), rates (3)
+    b = np.empty(n)
+    for i in range(n):
+        b[i] = wingspan[i] if wingspan.shape[0] > 1 else wingspan[0]
+        out[0, i] = max(tas[i], 1.0)  # the airspeed, until the filters overwrite the row
+    _filters(n, rows, b, dt, out)
+    for i in range(n):
+        u_new[i], p_new[i] = out[0, i], out[7, i]
+        for j in range(3):
+            v_new[i, j], w_new[i, j] = out[1 + j, i], out[4 + j, i]
+            gust[i, j], rates[i, j] = out[8 + j, i], out[11 + j, i]
+
+
+@jit
+def _filters(n, rows, span, dt, out):
+    """The loop of :func:`dryden_step` over runs that vectorises: ``rows`` (18, n) its inputs, ``span`` (n,)
+    the wingspans, ``out`` (14, n) its results (row 0 the airspeed, max(tas, 1), on the way in)."""
+    u_, v0_, v1_, v2_, w0_, w1_, w2_, p_ = rows[0], rows[1], rows[2], rows[3], rows[4], rows[5], rows[6], rows[7]
+    n0_, n1_, n2_, n3_ = rows[8], rows[9], rows[10], rows[11]
+    su_, sv_, sw_, lu_, lv_, lw_ = rows[12], rows[13], rows[14], rows[15], rows[16], rows[17]
+    o_u, o_v0, o_v1, o_v2, o_w0, o_w1, o_w2, o_p = out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
+    o_gu, o_gv, o_gw, o_rp, o_rq, o_rr = out[8], out[9], out[10], out[11], out[12], out[13]
+    sqrt_dt = math.sqrt(dt)
+    for i in range(n):
+        b = span[i]
+        v_air = o_u[i]
+        su, sv, sw, lu, lv, lw = su_[i], sv_[i], sw_[i], lu_[i], lv_[i], lw_[i]
         tau_u, tau_v, tau_w = lu / v_air, lv / v_air, lw / v_air
         tau_p = 4.0 * b / (_PI * v_air)
         tau_q = 4.0 * b / (_PI * v_air)
         tau_r = 3.0 * b / (_PI * v_air)
-        a_u = math.exp(-dt / tau_u)
+        a_u = _el.exp(-dt / tau_u)
         g_u = math.sqrt(2.0 * tau_u) * (1.0 - a_u)
-        a_p = math.exp(-dt / tau_p)
+        a_p = _el.exp(-dt / tau_p)
         g_p = math.sqrt(2.0 * tau_p) * (1.0 - a_p)
-        un = a_u * u[i] + g_u * (noise[i, 0] / sqrt_dt)
-        pn = a_p * p[i] + g_p * (noise[i, 3] / sqrt_dt)
-        u_new[i] = un
-        p_new[i] = pn
-        _pair(v[i, 0], v[i, 1], v[i, 2], tau_v, tau_r, dt, noise[i, 1] / sqrt_dt, tmp)
-        v_new[i, 0], v_new[i, 1], v_new[i, 2] = tmp[0], tmp[1], tmp[2]
-        y_v = _SQRT3 * tmp[0] + _C2 * tmp[1]
-        r_g = sv * (y_v - tmp[2]) / (3.0 * b / _PI)
-        _pair(w[i, 0], w[i, 1], w[i, 2], tau_w, tau_q, dt, noise[i, 2] / sqrt_dt, tmp)
-        w_new[i, 0], w_new[i, 1], w_new[i, 2] = tmp[0], tmp[1], tmp[2]
-        y_w = _SQRT3 * tmp[0] + _C2 * tmp[1]
-        q_g = -sw * (y_w - tmp[2]) / (4.0 * b / _PI)
-        gust[i, 0] = su * un
-        gust[i, 1] = sv * y_v
-        gust[i, 2] = sw * y_w
-        rates[i, 0] = 1.9 * sw / math.sqrt(lw * b) * pn
-        rates[i, 1] = q_g
-        rates[i, 2] = r_g
+        un = a_u * u_[i] + g_u * (n0_[i] / sqrt_dt)
+        pn = a_p * p_[i] + g_p * (n3_[i] / sqrt_dt)
+        v0, v1, v2 = _pair(v0_[i], v1_[i], v2_[i], tau_v, tau_r, dt, n1_[i] / sqrt_dt)
+        y_v = _SQRT3 * v0 + _C2 * v1
+        r_g = sv * (y_v - v2) / (3.0 * b / _PI)
+        w0, w1, w2 = _pair(w0_[i], w1_[i], w2_[i], tau_w, tau_q, dt, n2_[i] / sqrt_dt)
+        y_w = _SQRT3 * w0 + _C2 * w1
+        q_g = -sw * (y_w - w2) / (4.0 * b / _PI)
+        o_u[i], o_p[i] = un, pn
+        o_v0[i], o_v1[i], o_v2[i] = v0, v1, v2
+        o_w0[i], o_w1[i], o_w2[i] = w0, w1, w2
+        o_gu[i], o_gv[i], o_gw[i] = su * un, sv * y_v, sw * y_w
+        o_rp[i], o_rq[i], o_rr[i] = 1.9 * sw / math.sqrt(lw * b) * pn, q_g, r_g
