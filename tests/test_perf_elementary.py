@@ -45,6 +45,19 @@ def _library_exp(x, out):
 
 
 @_J
+def _log_loop(x, out):
+    for i in range(x.shape[0]):
+        out[0, i], out[1, i] = el.log1p(x[i]), el.log(x[i])
+
+
+@_J
+def _library_log(x, out):
+    for i in range(x.shape[0]):
+        out[0, i] = math.log1p(x[i]) if x[i] > -1.0 else (-math.inf if x[i] == -1.0 else math.nan)
+        out[1, i] = math.log(x[i]) if x[i] > 0.0 else (-math.inf if x[i] == 0.0 else math.nan)
+
+
+@_J
 def _library(x, y, out):
     for i in range(x.shape[0]):
         out[0, i], out[1, i] = math.sin(x[i]), math.cos(x[i])
@@ -164,3 +177,28 @@ def test_exp_and_expm1_at_their_limits():
     assert got[0, 6] == pytest.approx(math.exp(700.0), rel=3e-16)
     np.testing.assert_array_equal(got[:, 7:9], np.inf)
     assert np.isnan(got[:, 9]).all()
+
+
+@pytest.mark.parametrize("low, high", [(-1e-9, 1e-9), (-0.3, 0.3), (0.0, 1.0), (0.5, 2.0), (-0.999, 10.0)])
+def test_log1p_and_log_are_within_an_ulp_of_the_library(low, high):
+    x = np.random.default_rng(6).uniform(low, high, 200_000)
+    got, want = np.empty((2, x.size)), np.empty((2, x.size))
+    _log_loop(x, got)
+    _library_log(x, want)
+    assert _ulps(got[0], want[0]) <= 1.0
+    positive = x > 0
+    assert _ulps(got[1, positive], want[1, positive]) <= 1.0
+    wide = np.exp(np.random.default_rng(7).uniform(-700.0, 700.0, 100_000))  # every exponent of a normal double
+    got, want = np.empty((2, wide.size)), np.empty((2, wide.size))
+    _log_loop(wide, got)
+    _library_log(wide, want)
+    assert _ulps(got, want) <= 1.0
+
+
+def test_log1p_and_log_at_their_limits():
+    x = np.array([-2.0, -1.0, -0.0, 0.0, 1.0, np.inf, np.nan])
+    got, want = np.empty((2, x.size)), np.empty((2, x.size))
+    _log_loop(x, got)
+    _library_log(x, want)
+    np.testing.assert_array_equal(got, want)
+    assert np.signbit(got[0, 2]) and not np.signbit(got[0, 3])  # log1p(-0) = -0

@@ -22,8 +22,8 @@ Results
     hold on either path: a run gives the same bits alone or inside any batch, and a batch the same bits on
     any worker with the same package versions and CPU family. The two paths are not bit-identical to each
     other: numpy evaluates ``sin``, ``arctan2`` and ``power`` with its own SIMD routines or the C library's,
-    the kernels with the C library's (RCAM's ``sin``, ``cos``, ``atan2`` and ``asin`` with :mod:`.elementary`'s,
-    which vectorise), and these may differ in the last bit; RCAM's kernel multiplies by reciprocals where the
+    the kernels with the C library's (RCAM's and the Dryden filters' with :mod:`.elementary`'s, which
+    vectorise), and these may differ in the last bit; RCAM's kernel multiplies by reciprocals where the
     numpy code divides and takes its RK4 stages' attitude sin and cos from the step's by a short series, and
     the global filters sum their products in column order where numpy's ``einsum`` picks its own; the
     kernels agree with numpy to about 1e-13 relative on one evaluation, and a closed-loop run to far better

@@ -1,10 +1,11 @@
-"""Elementary functions a loop over runs can vectorise: sin and cos, atan2, asin, exp and expm1.
+"""Elementary functions a loop over runs can vectorise: sin and cos, atan2, asin, exp, expm1, log and log1p.
 
-The C library's ``sin``, ``atan2``, ``asin`` and ``exp`` are calls that LLVM cannot vectorise, and they cost
-some 8, 12, 4 and 5 ns each: in RCAM's evaluation of a step (three sin-cos pairs, an atan2 and an asin a run)
-they were half of the loop's time, in the Dryden filters' step (eight exponentials a run) a third. Here they
-are the classical reductions (Cody and Waite's) with the minimax polynomials of fdlibm (Sun's freely
-distributable libm, 1993, which most C libraries took up) or, for the exponentials, the Taylor series,
+The C library's ``sin``, ``atan2``, ``asin``, ``exp`` and ``log1p`` are calls that LLVM cannot vectorise,
+and they cost some 8, 12, 4, 5 and 6 ns each: in RCAM's evaluation of a step (three sin-cos pairs, an atan2
+and an asin a run) they were half of the loop's time, in the Dryden filters' step (eight exponentials a run)
+a third. Here they are the classical reductions (Cody and Waite's; for the logarithm the exponent taken
+from the bits) with the minimax polynomials of fdlibm (Sun's freely distributable libm, 1993, which most C
+libraries took up) or, for the exponentials and the logarithm, the Taylor series,
 written with no branch on the data: every case is computed and one picked by a select, so that the loops
 that inline them vectorise. They are within an ulp or two of the correctly rounded value
 (``tests/test_perf_elementary.py`` holds them to the C library's over their domains), and give the same bits
@@ -64,6 +65,12 @@ EXP_LOW, EXP_HIGH, EXPM1_LOW = -708.0, 709.0, -40.0
 #: omitted term, r^15/15!, is below 3e-19 of r
 _F2, _F3, _F4, _F5, _F6, _F7, _F8, _F9, _F10, _F11, _F12, _F13, _F14 = (
     float(Fraction(1, math.factorial(k))) for k in range(2, 15))
+#: 2/(2m+1) for m = 1 .. 10: log(1+f) = 2 atanh(s), s = f/(2+f), = 2s + s R(s^2), R(z) = sum 2 z^m/(2m+1);
+#: |s| <= 3 - 2 sqrt(2) = 0.172 for 1+f in [sqrt(2)/2, sqrt(2)), where the first omitted term is below 1e-17
+#: of the result
+_L1, _L2, _L3, _L4, _L5, _L6, _L7, _L8, _L9, _L10 = (float(Fraction(2, 2 * m + 1)) for m in range(1, 11))
+_SQRT2 = math.sqrt(2.0)
+_MANTISSA, _ONE_BITS = (1 << 52) - 1, 0x3FF0000000000000
 
 # fdlibm's minimax coefficients: sin and cos on [-pi/4, pi/4] (error below 2**-58), atan on [-7/16, 7/16]
 # (below 2**-57), asin's rational approximation on [-1/2, 1/2]
@@ -216,3 +223,42 @@ def expm1(x):
     em, scale = _expm1_reduced(x)
     y = scale * em + (scale - 1.0) if x != 0.0 else x  # expm1(-0) = -0
     return -1.0 if x < EXPM1_LOW else (math.inf if x > EXP_HIGH else y)
+
+
+@jit(inline=True)
+def _log_parts(u, c):
+    """``log(u) + c`` for a normal ``u > 0`` and a small correction ``c``: ``u = 2**k (1 + f)``, ``1 + f`` in
+    [sqrt(2)/2, sqrt(2)), k and f from the bits; ``log(1 + f) = f - (f^2/2 - s (f^2/2 + R(s^2)))``."""
+    bits = np.float64(u).view(np.int64)
+    m = np.int64((bits & _MANTISSA) | _ONE_BITS).view(np.float64)  # in [1, 2)
+    k = np.float64((bits >> 52) - 1023)
+    big = m > _SQRT2
+    m = 0.5 * m if big else m
+    k = k + 1.0 if big else k
+    f = m - 1.0
+    s = f / (2.0 + f)
+    z = s * s
+    r = z * (_L1 + z * (_L2 + z * (_L3 + z * (_L4 + z * (_L5 + z * (_L6 + z * (_L7 + z * (_L8 + z * (_L9
+                                                                                                + z * _L10)))))))))
+    hfsq = 0.5 * f * f
+    return k * _LN2_HI + ((f - (hfsq - s * (hfsq + r))) + (k * _LN2_LO + c))
+
+
+@jit(inline=True)
+def log1p(x):
+    """``log(1 + x)``, to an ulp or two also where x is small: ``u = 1 + x`` rounded, its logarithm, and the
+    rounding's ``(x - (u - 1)) / u``; -inf at -1, NaN below, inf and NaN as they come."""
+    u = 1.0 + x
+    y = _log_parts(u, (x - (u - 1.0)) / u)
+    y = y if x < math.inf else x  # inf stays, NaN fails every test below and stays too
+    y = y if x != 0.0 else x  # log1p(-0) = -0
+    return math.nan if x < -1.0 else (-math.inf if x == -1.0 else (y if x == x else x))
+
+
+@jit(inline=True)
+def log(x):
+    """``log x`` for a normal ``x > 0``; -inf at 0, NaN below, inf and NaN as they come; a subnormal ``x``
+    (below 2.2e-308) gives a wrong value (RCAM's uses take ratios near 1)."""
+    y = _log_parts(x, 0.0)
+    y = y if x < math.inf else x
+    return math.nan if x < 0.0 else (-math.inf if x == 0.0 else (y if x == x else x))

@@ -3,9 +3,9 @@
 Every expression below follows :func:`fes.aircraft.rcam.evaluate` term by term and in the same order of
 operations, except that a division by a per-run constant (mass, weight, chord, engine time constant, ...) or
 by a value used several times (the airspeed, cos(theta)) is a multiplication by its reciprocal (a division
-costs some ten multiplications), that sin, cos, atan2 and asin are :mod:`.elementary`'s (within an ulp or
-two of the C library's, in loops that vectorise), and that the RK4 stages take those and the power at their
-states from the step's by short series (see "the model over runs" below): the two differ by a few ulp, where
+costs some ten multiplications), that the elementary functions (sin, cos, atan2, asin, and the atmosphere's
+power and exponentials as exp and log) are :mod:`.elementary`'s (within an ulp or two of the C library's, in
+loops that vectorise), and that the RK4 stages take them at their states from the step's by short series (see "the model over runs" below): the two differ by a few ulp, where
 numpy's and these functions round differently, at those reciprocals and by the series
 (``tests/test_perf_kernels.py`` holds them to 1e-12 relative per evaluation). Change both together.
 
@@ -122,9 +122,11 @@ def _temperature(h):
 
 @jit(inline=True)
 def _pressure(h):
-    if h < _H_TROP:
-        return _P0 * ((_T0 + _LAPSE * min(h, _H_TROP)) * _INV_T0) ** _EXPONENT
-    return _P_TROP * math.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
+    """The ISA's static pressure (Pa) at ``h`` (m): the troposphere's power law as ``exp(E log(T / T0))`` and
+    the stratosphere's exponential by :mod:`.elementary` (a select between them, so that loops vectorise)."""
+    tropo = _P0 * _el.exp(_EXPONENT * _el.log((_T0 + _LAPSE * min(h, _H_TROP)) * _INV_T0))
+    strato = _P_TROP * _el.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
+    return tropo if h < _H_TROP else strato
 
 
 # -- the model at one instant -------------------------------------------------------------------------------------
@@ -336,60 +338,62 @@ def evaluate(x, controls, wind, gust, rates, K, xdot, aux):
 
 #: rows of :func:`outputs`' result after the 14 states
 AIR_DATA_ROWS = ("alpha", "beta", "tas", "cas", "mach", "nx", "ny", "nz", "gamma", "track", "ground_speed")
-_CAS, _MACH, _GAMMA_ROW, _TRACK, _GROUND_SPEED = (14 + AIR_DATA_ROWS.index(n) for n in
-                                                  ("cas", "mach", "gamma", "track", "ground_speed"))
 
 
 @jit
-def outputs(n, x, rows, out, work):
-    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state ``x`` (n, 14) that :func:`prepare` has
-    evaluated into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`,
-    the rows where ``rows`` (25,) is true (the others are left as they are: the calibrated airspeed and the
-    flight path cost some six library calls, for signals a scenario may not read)."""
-    S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
-    want_cas, want_mach = rows[_CAS], rows[_MACH]
-    want_path = rows[_GAMMA_ROW] or rows[_TRACK] or rows[_GROUND_SPEED]
+def outputs(n, out, work):
+    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state that :func:`prepare` has evaluated
+    into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`. Every
+    row, in loops that vectorise (:mod:`.elementary`'s functions); a run whose flight path angle or track
+    is outside their domain (no ground speed) takes the library's atan2."""
+    X0, S = work[_W_X0:_W_X0 + 14], work[_W_S:_W_S + N_STAGE]
+    B, K1 = work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
+    for j in range(14):
+        oj, xj = out[j], X0[j]
+        for i in range(n):
+            oj[i] = xj[i]
+    h_, tas_, bp_ = X0[11], S[S_TAS], B[B_P]
+    alpha_, beta_, nx_, ny_, nz_ = S[S_ALPHA], S[S_BETA], S[S_NX], S[S_NY], S[S_NZ]
+    vn_, ve_, vd_ = K1[9], K1[10], K1[11]
+    o_alpha, o_beta, o_tas, o_cas, o_mach, o_nx, o_ny, o_nz = (out[14], out[15], out[16], out[17], out[18],
+                                                               out[19], out[20], out[21])  # fmt: skip
+    o_gamma, o_track, o_gs = out[22], out[23], out[24]
+    ok_ = S[_S_SPARE]
     for i in range(n):
-        xi = x[i]
-        for j in range(14):
-            out[j, i] = xi[j]
-        h = xi[11]
-        tas = S[S_TAS, i]
-        out[14, i] = S[S_ALPHA, i]
-        out[15, i] = S[S_BETA, i]
-        out[16, i] = tas
-        if want_cas or want_mach:
-            temp = _temperature(h)
-            a = math.sqrt(_GAMMA * _R_AIR * temp)
-            m = tas / a
-            if want_cas:
-                pressure = _pressure(h) if math.isnan(B[B_P, i]) else B[B_P, i]  # NaN: constant density
-                qc = pressure * math.expm1(_K_QC * math.log1p(_HALF_GM1 * (m * m)))
-                out[17, i] = _A0 * math.sqrt(_TWO_GM1 * math.expm1(_K_CAS * math.log1p(qc / _P0)))
-            out[18, i] = tas / a
-        out[19, i] = S[S_NX, i]
-        out[20, i] = S[S_NY, i]
-        out[21, i] = -S[S_NZ, i]
-        if want_path:
-            vn, ve, vd = K1[9, i], K1[10, i], -K1[11, i]
-            horizontal = math.hypot(vn, ve)
-            out[22, i] = _el.atan2(-vd, horizontal)
-            out[23, i] = _el.atan2(ve, vn)
-            out[24, i] = math.sqrt(horizontal * horizontal + vd * vd)
+        h, tas = h_[i], tas_[i]
+        o_alpha[i], o_beta[i], o_tas[i] = alpha_[i], beta_[i], tas
+        a = math.sqrt(_GAMMA * _R_AIR * _temperature(h))
+        m = tas / a
+        bp = bp_[i]
+        pressure = _pressure(h) if bp != bp else bp  # NaN: constant density (the CAS is the ISA's)
+        qc = pressure * _el.expm1(_K_QC * _el.log1p(_HALF_GM1 * (m * m)))
+        o_cas[i] = _A0 * math.sqrt(_TWO_GM1 * _el.expm1(_K_CAS * _el.log1p(qc / _P0)))
+        o_mach[i] = tas / a
+        o_nx[i], o_ny[i], o_nz[i] = nx_[i], ny_[i], -nz_[i]
+        vn, ve, vd = vn_[i], ve_[i], -vd_[i]
+        horizontal = math.sqrt(vn * vn + ve * ve)
+        o_gamma[i] = _el.atan2_fast(-vd, horizontal)
+        o_track[i] = _el.atan2_fast(ve, vn)
+        o_gs[i] = math.sqrt(horizontal * horizontal + vd * vd)
+        ok_[i] = 1.0 if _el.atan2_ok(-vd, horizontal) & _el.atan2_ok(ve, vn) else 0.0
+    for i in range(n):
+        if ok_[i] == 0.0:
+            vn, ve, vd = vn_[i], ve_[i], -vd_[i]
+            o_gamma[i] = _el.atan2(-vd, math.sqrt(vn * vn + ve * ve))
+            o_track[i] = _el.atan2(ve, vn)
 
 
 # -- the model over runs: the step's evaluation and the RK4 stages -----------------------------------------------
 #
-# A step evaluates the model at its state (:func:`prepare`: sin, cos, atan2 and asin by :mod:`.elementary`
-# in a loop that vectorises, :func:`_base`, the ISA power by the library's; it keeps those values, ``base``);
-# inside the step the state moves little, so the RK4 stages take them
-# from the step's by short series: the attitude's sin and cos by the angle sums (:func:`_shift_series`),
-# alpha by atan2's difference formula, beta by asin's, the ISA pressure by the binomial series of its power
-# law. With no library call left, an evaluation is two loops over runs that the compiler vectorises (the run
-# index innermost: states, inputs and constants transposed into rows, KT (N_CONST, m)). A run whose step is too
-# large for a series (a flag per run) is evaluated again as one run, on its own (:func:`_stage_fallback`).
-# The same loops evaluate the step's own state, from which the series start with zero steps and give the
-# base values exactly.
+# A step evaluates the model at its state (:func:`prepare`: sin, cos, atan2, asin and the ISA pressure by
+# :mod:`.elementary` in a loop that vectorises, :func:`_base`; it keeps those values, ``base``); inside the step
+# the state moves little, so the RK4 stages take them from the step's by short series: the attitude's sin and
+# cos by the angle sums (:func:`_shift_series`), alpha by atan2's difference formula, beta by asin's, the ISA
+# pressure by the binomial series of its power law. An evaluation is then two loops over runs that the
+# compiler vectorises (the run index innermost: states, inputs and constants transposed into rows, KT
+# (N_CONST, m)). A run whose step is too large for a series (a flag per run) is evaluated again as one run, on
+# its own (:func:`_stage_fallback`). The same loops evaluate the step's own state, from which the series start
+# with zero steps and give the base values exactly.
 
 #: the largest alpha and beta steps (rad) and ISA temperature ratio step over which the stages use series:
 #: their first omitted terms are then below 1e-20
@@ -528,11 +532,12 @@ def _stage_fallback(lo, hi, XS, W, CT, K, S, XD):
 
 
 @jit
-def _base(n, X0, W, B, ok_):
-    """The step's values the stages start from (``B``, :data:`N_BASE` rows; the atmosphere's apart) at the state
-    ``X0`` and winds ``W`` (rows, the run index innermost), by :mod:`.elementary`'s functions in a loop that
-    vectorises; ``ok_`` 0.0 for a run outside their domains (:func:`_base_one` evaluates it again)."""
-    u_, v_, w_, phi_, th_, psi_ = X0[0], X0[1], X0[2], X0[6], X0[7], X0[8]
+def _base(n, X0, W, KT, B, ok_):
+    """The step's values the stages start from (``B``, :data:`N_BASE` rows) at the state ``X0`` and winds ``W``
+    (rows, the run index innermost), by :mod:`.elementary`'s functions in a loop that vectorises; ``ok_`` 0.0
+    for a run outside their domains (:func:`_base_one` evaluates it again)."""
+    u_, v_, w_, phi_, th_, psi_, h_ = X0[0], X0[1], X0[2], X0[6], X0[7], X0[8], X0[11]
+    const_, o_p, o_t = KT[DENSITY_CONSTANT], B[B_P], B[B_T]
     wn_, we_, wd_, gu_, gv_, gw_ = W[0], W[1], W[2], W[3], W[4], W[5]
     o_sphi, o_cphi, o_sth, o_cth, o_spsi, o_cpsi = B[0], B[1], B[2], B[3], B[4], B[5]
     o_alpha, o_ua, o_wa, o_sb, o_cb, o_beta = B[B_ALPHA], B[B_UA], B[B_WA], B[B_SB], B[B_CB], B[B_BETA]
@@ -549,6 +554,9 @@ def _base(n, X0, W, B, ok_):
         o_alpha[i] = _el.atan2_fast(wa, ua)
         o_ua[i], o_wa[i] = ua, wa
         o_sb[i], o_cb[i], o_beta[i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), _el.asin_small(s_beta)
+        h = h_[i]
+        o_p[i] = math.nan if const_[i] != 0.0 else _pressure(h)
+        o_t[i] = _temperature(h)
         ok = (_el.sin_cos_ok(phi) & _el.sin_cos_ok(th) & _el.sin_cos_ok(psi) & _el.atan2_ok(wa, ua)
               & _el.asin_ok(s_beta))
         ok_[i] = 1.0 if ok else 0.0
@@ -579,18 +587,14 @@ def prepare(n, x, wind, gust, rates, K, KT, work):
     :func:`rk4_step`."""
     X0, W, CT = work[_W_X0:_W_X0 + 14], work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8]
     S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
-    shared = K.shape[0] == 1
     for i in range(n):
         for j in range(14):
             X0[j, i] = x[i, j]
         for j in range(3):
             W[j, i], W[3 + j, i], W[6 + j, i] = wind[i, j], gust[i, j], rates[i, j]
     ok = S[S_OK]  # scratch here; the stage below writes its own flags
-    _base(n, X0, W, B, ok)
-    for i in range(n):  # the atmosphere (the library's power), and the runs outside the fast functions' domains
-        h = X0[11, i]
-        B[B_P, i] = math.nan if K[0 if shared else i, DENSITY_CONSTANT] != 0.0 else _pressure(h)
-        B[B_T, i] = _temperature(h)
+    _base(n, X0, W, KT, B, ok)
+    for i in range(n):  # the runs outside the fast functions' domains
         if ok[i] == 0.0:
             _base_one(i, X0, W, B)
     _stage(0, n, X0, X0, W, CT, KT, B, S, K1)
@@ -648,11 +652,11 @@ class RcamKernel:
         self.select(None)
 
     def select(self, ports) -> None:
-        """Compute only the output ports in ``ports`` (names of :data:`_STATE_PORTS` and :data:`AIR_DATA_ROWS`;
-        others are ignored), or all of them for None."""
+        """Give only the output ports in ``ports`` (names of :data:`_STATE_PORTS` and :data:`AIR_DATA_ROWS`;
+        others are ignored), or all of them for None (the kernel computes every row: with the vectorised
+        functions the calibrated airspeed and the flight path cost some ns a run)."""
         names = _STATE_PORTS + AIR_DATA_ROWS
-        self._rows = np.array([ports is None or name in ports for name in names])
-        self._names = [(j, name) for j, name in enumerate(names) if self._rows[j]]
+        self._names = [(j, name) for j, name in enumerate(names) if ports is None or name in ports]
 
     def _winds(self, u):
         winds = []
@@ -689,7 +693,7 @@ class RcamKernel:
         # rows of row_length: the kernel writes a run's 25 outputs down a column, and rows a multiple of 4 KiB
         # apart (512 or 2,048 runs) would share cache sets (the outputs took 90 ns a run instead of 40)
         out = np.empty((25, self._work.shape[1]))
-        outputs(self.n, np.ascontiguousarray(x, dtype=float), self._rows, out, self._work)
+        outputs(self.n, out, self._work)
         # the step's time, inputs and state, for the RK4 step's call (kept alive: no other array can take
         # their place at the same address meanwhile)
         self._memo = (t, x, tuple(u.values()))
