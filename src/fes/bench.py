@@ -387,15 +387,15 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
 
 
 def _count_flops(fn) -> int:
-    """Arithmetic operations in the source of a kernel (binary and unary operators; a call of a math function
-    counts as one), without following calls."""
+    """Arithmetic operations in the source of a kernel (binary and unary operators; a call of a math function,
+    the library's or :mod:`fes.kernels.elementary`'s, counts as one), without following calls."""
     tree = ast.parse(inspect.getsource(inspect.unwrap(getattr(fn, "py_func", fn))))
     n = 0
     for node in ast.walk(tree):
         if isinstance(node, ast.BinOp) or (isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub)):
             n += 1
-        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and getattr(node.func.value, "id",
-                                                                                              "") == "math":
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and getattr(
+                node.func.value, "id", "") in ("math", "_el") and not node.func.attr.endswith("_ok"):
             n += 1
     return n
 
@@ -420,8 +420,8 @@ def flops_per_run_step(design_cost: dict | None = None) -> dict:
     rk4_combine = 14 * (2 + 2 + 2 + 6)  # the stage states and the final combination, per state
     sensor = _count_flops(ks.sensor_hits)
     servo = _count_flops(ks.servo_steps)
-    wind = (_count_flops(kw.dryden_step) + _count_flops(kw._scales) + _count_flops(ki.interp)
-            + 2 * (_count_flops(kw._pair) + _count_flops(kw._phi1) + _count_flops(kw._chi)))
+    wind = (_count_flops(kw._filters) + _count_flops(kw._scales) + _count_flops(ki.interp)
+            + 2 * (_count_flops(kw._pair) + _count_flops(kw._phi1_chi)))
     laws = (_count_flops(kl.law_update) + 9 * _count_flops(ki.interp)) / 2  # 50 Hz
     pilot = 5 * _count_flops(kl.pilot_output) // 2  # five manoeuvres, about half of the body each
     cost = design_cost or {"states": 15, "inputs": 10, "outputs": 2}
@@ -431,8 +431,8 @@ def flops_per_run_step(design_cost: dict | None = None) -> dict:
     return {"rcam_evaluation": ev, "rcam_outputs_extra": outputs_extra, "rk4_combination": rk4_combine,
             "sensor_hit": sensor, "servo_step": servo, "dryden_step": wind, "control_laws_per_step": laws,
             "pilot": pilot, "design": design, "total": int(round(total)),
-            "note": "a transcendental function (sin, atan2, pow) counts as one operation; it costs 10-40; both "
-                    "branches of a branch are counted"}  # fmt: skip
+            "note": "a transcendental function (sin, atan2, exp, pow) counts as one operation, though it is some "
+                    "15-40 of them; both sides of a branch or a select are counted"}  # fmt: skip
 
 
 def _design_cost() -> dict:
