@@ -354,7 +354,8 @@ class Block:
         block's inputs and outputs vary inside the step, so the result must equal, element by element, what
         the engine's RK4 computes: ``x + h/6 (k1 + 2 (k2 + k3) + k4)`` with stages ``x + h/2 k1``,
         ``x + h/2 k2``, ``x + h k3``. A block with a fused, compiled step (RCAM) overrides it; ``None`` (the
-        default) leaves the step to the engine.
+        default) leaves the step to the engine. The array returned must be new (not ``x``, not a buffer the
+        block writes again): where the block's columns are the whole state, the engine keeps it as its state.
         """
         return None
 

@@ -369,10 +369,13 @@ class ControlLaws(Block):
         return out
 
     def _update_kernel(self, z, u):
+        from ..kernels import row_length
         from ..kernels.laws import law_update
 
         n = self.n_runs
-        inputs = np.empty((12, n))
+        # the kernel reads the 12 rows at each run: rows a multiple of 4 KiB apart (512 or 2,048 runs) would
+        # share the level-1 cache's sets
+        inputs = np.empty((12, row_length(n)))[:, :n]
         for j, name in enumerate((*MEASUREMENTS, *DEMANDS)):
             inputs[j] = u[name]
         new = {k: np.empty(n) for k in ("bank_ref", "pitch_ref", "speed_ref", "washout", "elevator_integrator",
