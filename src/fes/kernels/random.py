@@ -7,8 +7,9 @@ all runs of a batch in one loop with the runs innermost (their generators are in
 overlaps them): about 4 ns a normal, 2 ns a uniform.
 
 - PCG64 (numpy's ``pcg64.h``): a 128-bit LCG ``s = s a + c`` with XSL-RR output, kept here as four uint64
-  words per run (state high and low, increment high and low); the high word of the 64 x 64 -> 128 bit
-  product is one machine multiply (:func:`_umulh`, LLVM's 128-bit integers);
+  words per run (state high and low, increment high and low); the step is done on LLVM's 128-bit integers
+  (:func:`_lcg128`: one 64 x 64 -> 128 bit multiply and two 64-bit ones; written out in 64-bit words with the
+  high product apart it took four, and a draw 3.7 ns instead of 3.2);
 - ``next_double`` = ``(next_uint64 >> 11) / 2^53``;
 - the standard normal is numpy's ziggurat (``random_standard_normal`` in numpy's ``distributions.c``), with
   its tables (:mod:`.ziggurat_tables`, from ``tools/ziggurat_tables.py``): one 64-bit draw per normal in
@@ -45,14 +46,24 @@ _INV_R = float(_z.INV_R)
 
 
 @intrinsic
-def _umulh(typingctx, a, b):
-    """The high 64 bits of the 128-bit product of two uint64 (one ``mul`` on x86-64)."""
-    sig = types.uint64(types.uint64, types.uint64)
+def _lcg128(typingctx, hi, lo, inc_hi, inc_lo):
+    """PCG64's state step ``s a + c`` on 128-bit integers: ``(hi, lo)`` of the new state from the old one and
+    the increment (one 64 x 64 -> 128 bit ``mul`` and two ``imul`` on x86-64)."""
+    sig = types.UniTuple(types.uint64, 2)(types.uint64, types.uint64, types.uint64, types.uint64)
 
     def codegen(context, builder, signature, args):
         wide = ir.IntType(128)
-        p = builder.mul(builder.zext(args[0], wide), builder.zext(args[1], wide))
-        return builder.trunc(builder.lshr(p, ir.Constant(wide, 64)), ir.IntType(64))
+        w64 = ir.Constant(wide, 64)
+
+        def join(h, l):
+            return builder.or_(builder.shl(builder.zext(h, wide), w64), builder.zext(l, wide))
+
+        mul = ir.Constant(wide, (int(_MUL_HI) << 64) | int(_MUL_LO))
+        new = builder.add(builder.mul(join(args[0], args[1]), mul), join(args[2], args[3]))
+        i64 = ir.IntType(64)
+        out_hi = builder.trunc(builder.lshr(new, w64), i64)
+        out_lo = builder.trunc(new, i64)
+        return context.make_tuple(builder, signature.return_type, (out_hi, out_lo))
 
     return sig, codegen
 
@@ -61,12 +72,7 @@ def _umulh(typingctx, a, b):
 def _next64(s, i):
     """Advance PCG64 state ``s[i]`` (``s`` uint64 (runs, 4): state hi, lo, increment hi, lo) and return its
     next output."""
-    hi = s[i, 0]
-    lo = s[i, 1]
-    mlo = lo * _MUL_LO
-    mhi = hi * _MUL_LO + lo * _MUL_HI + _umulh(lo, _MUL_LO)
-    nlo = mlo + s[i, 3]
-    nhi = mhi + s[i, 2] + (np.uint64(1) if nlo < mlo else np.uint64(0))
+    nhi, nlo = _lcg128(s[i, 0], s[i, 1], s[i, 2], s[i, 3])
     s[i, 0] = nhi
     s[i, 1] = nlo
     rot = nhi >> np.uint64(58)
