@@ -394,3 +394,22 @@ def test_pilot_kernel_matches_numpy():
         pilot._kernel = kernel
         for name, v in want.items():
             np.testing.assert_array_equal(got[name], v, err_msg=f"{name} at t = {t}")
+
+
+def test_one_bracket_serves_every_table_over_the_same_breakpoints():
+    """The control laws search their speed breakpoints once for nine gain tables: the same values as nine
+    interpolations, bit for bit, also at the breakpoints, outside them and for NaN."""
+    from fes.kernels.interp import bracket, interp, interp_at
+
+    rng = np.random.default_rng(11)
+    xp = np.array([60.0, 80.0, 100.0, 130.0, 170.0])
+    tables = rng.normal(size=(9, xp.size))
+    x = np.concatenate([rng.uniform(40.0, 190.0, 500), xp, [np.nan, -np.inf, np.inf]])
+    for v in x:
+        j = bracket(v, xp)
+        for fp in tables:
+            a, b = interp_at(j, v, xp, fp), interp(v, xp, fp)
+            assert a == b or (np.isnan(a) and np.isnan(b))
+            assert b == np.interp(v, xp, fp) or (np.isnan(b) and np.isnan(np.interp(v, xp, fp)))
+    one = np.array([3.0])
+    assert interp_at(bracket(5.0, one), 5.0, one, np.array([7.0])) == 7.0

@@ -21,3 +21,33 @@ def interp(x, xp, fp):
         return fp[j]
     slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
     return slope * (x - xp[j]) + fp[j]
+
+
+@jit(inline=True)
+def bracket(x, xp):
+    """The interval of ``x`` in increasing ``xp`` as :func:`interp` finds it: -1 below the first breakpoint (or
+    with one breakpoint), ``len(xp) - 1`` at or above the last, else ``j`` with ``xp[j] <= x < xp[j + 1]``
+    (0 for NaN). One search for several tables over the same breakpoints (:func:`interp_at`)."""
+    n = xp.shape[0]
+    if n == 1 or x < xp[0]:
+        return -1
+    if x >= xp[n - 1]:
+        return n - 1
+    j = 0
+    while xp[j + 1] <= x:
+        j += 1
+    return j
+
+
+@jit(inline=True)
+def interp_at(j, x, xp, fp):
+    """:func:`interp` of ``x`` in the table ``fp`` over ``xp`` at the interval ``j = bracket(x, xp)``: the same
+    value, bit for bit."""
+    if j < 0:
+        return fp[0]
+    if j >= xp.shape[0] - 1:
+        return fp[xp.shape[0] - 1]
+    if x == xp[j]:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    return slope * (x - xp[j]) + fp[j]

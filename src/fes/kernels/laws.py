@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from . import jit
-from .interp import interp
+from .interp import bracket, interp_at
 
 #: columns of the laws' parameter table (R, N_LAW)
 (A_W, K_V, GRAV, BANK_LIMIT, ROLL_RATE_LIMIT, PITCH_RATE_LIMIT, PITCH_MIN, PITCH_MAX) = range(8)
@@ -64,15 +64,16 @@ def law_update(u, par, trim, bp, gains, T, speed_filter, bank_ref, pitch_ref, wa
         tr = trim[0] if shared_t else trim[i]
         cas = u[U_CAS, i]
         v = _clip(cas if math.isfinite(cas) else tr[T_CAS], lo_bp, hi_bp)
-        k_rr = interp(v, bp, gains[G_ROLL_RATE])
-        k_bank = interp(v, bp, gains[G_BANK])
-        k_yr = interp(v, bp, gains[G_YAW_RATE])
-        k_sb = interp(v, bp, gains[G_SIDESLIP])
-        k_pr = interp(v, bp, gains[G_PITCH_RATE])
-        k_pg = interp(v, bp, gains[G_PITCH])
-        k_pi = interp(v, bp, gains[G_PITCH_INT])
-        k_sg = interp(v, bp, gains[G_SPEED])
-        k_si = interp(v, bp, gains[G_SPEED_INT])
+        j = bracket(v, bp)  # one search for the nine gain tables
+        k_rr = interp_at(j, v, bp, gains[G_ROLL_RATE])
+        k_bank = interp_at(j, v, bp, gains[G_BANK])
+        k_yr = interp_at(j, v, bp, gains[G_YAW_RATE])
+        k_sb = interp_at(j, v, bp, gains[G_SIDESLIP])
+        k_pr = interp_at(j, v, bp, gains[G_PITCH_RATE])
+        k_pg = interp_at(j, v, bp, gains[G_PITCH])
+        k_pi = interp_at(j, v, bp, gains[G_PITCH_INT])
+        k_sg = interp_at(j, v, bp, gains[G_SPEED])
+        k_si = interp_at(j, v, bp, gains[G_SPEED_INT])
         g = c[GRAV]
 
         # lateral
