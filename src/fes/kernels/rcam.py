@@ -5,9 +5,10 @@ operations, except that a division by a per-run constant (mass, weight, chord, e
 by a value used several times (the airspeed, cos(theta)) is a multiplication by its reciprocal (a division
 costs some ten multiplications), that the elementary functions (sin, cos, atan2, asin, and the atmosphere's
 power and exponentials as exp and log) are :mod:`.elementary`'s (within an ulp or two of the C library's, in
-loops that vectorise), and that the RK4 stages take them at their states from the step's by short series (see "the model over runs" below): the two differ by a few ulp, where
-numpy's and these functions round differently, at those reciprocals and by the series
-(``tests/test_perf_kernels.py`` holds them to 1e-12 relative per evaluation). Change both together.
+loops that vectorise), and that the RK4 stages take them at their states from the step's by short series (see
+"the model over runs" below): the two differ by a few ulp, where numpy's and these functions round
+differently, at those reciprocals and by the series (``tests/test_perf_kernels.py`` holds them to 1e-12
+relative per evaluation). Change both together.
 
 Constants travel as one table ``K`` of shape (R, N_CONST): R = 1 where every run shares the aircraft, else one
 row per run (:func:`pack`), and, for the loops over runs, transposed with a column per run (``KT``). Inputs
