@@ -5,15 +5,16 @@ and they cost some 8, 12, 4, 5 and 6 ns each: in RCAM's evaluation of a step (th
 and an asin a run) they were half of the loop's time, in the Dryden filters' step (eight exponentials a run)
 a third. Here they are the classical reductions (Cody and Waite's; for the logarithm the exponent taken
 from the bits) with the minimax polynomials of fdlibm (Sun's freely distributable libm, 1993, which most C
-libraries took up) or, for the exponentials and the logarithm, the Taylor series,
-written with no branch on the data: every case is computed and one picked by a select, so that the loops
-that inline them vectorise. They are within an ulp or two of the correctly rounded value
-(``tests/test_perf_elementary.py`` holds them to the C library's over their domains), and give the same bits
-in a vector lane as in scalar code.
+libraries took up) or, for the exponentials and the logarithm, the Taylor series, written with no branch on
+the data: every case is computed and one picked by a select, so that the loops that inline them vectorise.
+They are within an ulp or two of the correctly rounded value (``tests/test_perf_elementary.py`` holds them to
+the C library's over their domains), and give the same bits in a vector lane as in scalar code.
 
-Each holds on a domain that its caller tests (:func:`sin_cos_ok`, :func:`atan2_ok`, :func:`asin_ok`): a
-vectorised loop flags the runs outside it and evaluates those with :func:`sin_cos`, :func:`atan2` and
-:func:`asin`, which take the library there and these functions inside, so that both give the same bits.
+:func:`exp`, :func:`expm1`, :func:`log` and :func:`log1p` take every double (their limits by selects).
+:func:`sincos`, :func:`atan2_fast` and :func:`asin_small` hold on a domain that their caller tests
+(:func:`sin_cos_ok`, :func:`atan2_ok`, :func:`asin_ok`): a vectorised loop flags the runs outside it and
+evaluates those with :func:`sin_cos`, :func:`atan2` and :func:`asin`, which take the library there and these
+functions inside, so that both give the same bits.
 """
 
 from __future__ import annotations
