@@ -440,24 +440,21 @@ class Engine:
         if not own_rk4 and not linear:
             return self._rk4(t, x, z, sig, stage_plan, stateful)
         blocks = self.graph.blocks
-        if not stateful and not linear and len(own_rk4) == 1 and own_rk4[0][1] is self._whole:
-            # one block that integrates itself holds the whole state (RCAM alone): its new array is the state
-            name = own_rk4[0][0]
-            xs = blocks[name].integrate(t, self.h, x, z[name], self._u(name, sig))
-            if xs is None:
-                return self._rk4(t, x, z, sig, (), own_rk4)
-            if type(xs) is np.ndarray and xs.dtype == np.float64 and xs.shape == x.shape and xs is not x:
-                return xs
-            x_next = np.empty_like(x)
-            x_next[:] = xs
-            return x_next
-        x_next = self._rk4(t, x, z, sig, stage_plan, stateful) if stateful else np.empty_like(x)
+        x_next = self._rk4(t, x, z, sig, stage_plan, stateful) if stateful else None
         for name, sl in own_rk4:
             b = blocks[name]
             xs = b.integrate(t, self.h, x if sl is self._whole else x[:, sl], z[name], self._u(name, sig))
             if xs is None:  # the block declined this step: the engine's RK4 of its columns alone
                 xs = self._rk4(t, x, z, sig, (), [(name, sl)])[:, sl]
+            if x_next is None:
+                if (sl is self._whole and type(xs) is np.ndarray and xs.dtype == np.float64 and xs.shape == x.shape
+                        and xs is not x):
+                    x_next = xs  # the block holds the whole state (RCAM alone): its new array is the state
+                    continue
+                x_next = np.empty_like(x)
             x_next[:, sl] = xs
+        if x_next is None:
+            x_next = np.empty_like(x)
         for sub, inputs in linear:
             sub.step(x, [{p: sig[src] for p, src in i} for i in inputs], x_next)
         return x_next
