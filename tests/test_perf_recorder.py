@@ -55,3 +55,23 @@ def test_recorder_without_signals(mode):
     for _ in range(40):
         rec.record({})
     assert rec.finish() == {}
+
+
+def test_logs_are_separate_arrays_of_one_aligned_buffer():
+    """Each log is a C-ordered array of its own memory on a cache line of its own; a log of some megabytes
+    starts on a 2 MiB boundary, where the kernel can back it with huge pages."""
+    from fes.graph.engine import _HUGE_PAGE
+
+    shapes = {"a.x": (), "b.y": (3,), "c.z": (), "d.w": (2, 2)}
+    for n_runs, n_log, big in ((5, 7, False), (512, 3001, True)):
+        logs = _Recorder(shapes, n_runs, n_log).finish()
+        arrays = list(logs.values())
+        for name, log in logs.items():
+            assert log.flags.c_contiguous and log.flags.writeable
+            assert log.shape == (n_runs, n_log, *shapes[name])
+            assert log.ctypes.data % 64 == 0
+        for i, a in enumerate(arrays):
+            for b in arrays[i + 1:]:
+                assert not np.shares_memory(a, b)
+        if big:
+            assert arrays[0].ctypes.data % _HUGE_PAGE == 0

@@ -541,6 +541,31 @@ class Engine:
         return np.zeros(0, dtype=np.int64)
 
 
+#: the size of a transparent huge page on x86-64 and arm64 Linux (bytes)
+_HUGE_PAGE = 2 << 20
+
+
+def _log_arrays(shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
+    """Uninitialised float32 arrays of ``shapes``, consecutive in one buffer that starts on a huge page, each
+    on a cache line of its own.
+
+    The logs are written for the first time during the simulation, so each of their pages costs a fault and
+    the kernel's zeroing there. numpy asks for transparent huge pages on arrays of 4 MiB or more, but the
+    kernel can only use one where a whole aligned 2 MiB lies inside the array: with one array per signal (6 MB
+    each at 512 runs of 60 s) a good part of every one was on 4 KiB pages, and touching them cost 0.35 ns a
+    byte here against 0.12 for one aligned buffer. (The buffer lives as long as any of its logs.)
+    """
+    sizes = [-(-int(np.prod(shape, dtype=int)) // 16) * 16 for shape in shapes.values()]  # whole 64-byte lines
+    align = _HUGE_PAGE if 4 * sum(sizes) >= 2 * _HUGE_PAGE else 64  # (bytes) a small log: a cache line
+    raw = np.empty(sum(sizes) + align // 4, dtype=np.float32)
+    start = (-raw.ctypes.data % align) // 4
+    out = {}
+    for (name, shape), size in zip(shapes.items(), sizes):
+        out[name] = raw[start:start + int(np.prod(shape, dtype=int))].reshape(shape)
+        start += size
+    return out
+
+
 class _Recorder:
     """The logged signals: float32 arrays (n_runs, T, *shape), filled a block of samples at a time.
 
@@ -564,7 +589,7 @@ class _Recorder:
     def __init__(self, shapes: Mapping[str, tuple[int, ...]], n_runs: int, n_log: int):
         from .. import kernels
 
-        self.logs = {name: np.empty((n_runs, n_log, *shape), dtype=np.float32) for name, shape in shapes.items()}
+        self.logs = _log_arrays({name: (n_runs, n_log, *shape) for name, shape in shapes.items()})
         self._keys = [split_signal(name) for name in shapes]
         b = min(self.BLOCK, max(n_log, 1))
         sizes = [n_runs * int(np.prod(shape, dtype=int)) for shape in shapes.values()]
