@@ -216,6 +216,9 @@ class LinearSubsystem:
             self._all_ports.append((index[m], p, start, size, port.shape))
             start += size
         self._none = np.empty((0, 0))
+        #: the engine state whose subsystem states ``_xs`` (n_states, n_runs) holds; the output call's inputs
+        self._x_of, self._xs = None, None
+        self._w_kept = None
         self.select_outputs(None)
 
     def select_outputs(self, wanted) -> None:
@@ -233,19 +236,33 @@ class LinearSubsystem:
         self._ports = ports
         self.n_y = start
 
-    def _w(self, u) -> np.ndarray:
+    def _w(self, u, keep: bool) -> np.ndarray:
+        """The inputs from outside as (n_w, n_runs). The output call keeps them (``keep``) for the step of the
+        same major step, which reads the same signal arrays: it takes them again if it gets those arrays."""
+        arrays = [u[mi][p] for mi, p, _, _ in self._gather]
+        kept, self._w_kept = self._w_kept, None
+        if kept is not None and all(a is b for a, b in zip(arrays, kept[0])):
+            return kept[1]
         n = self.members[0].n_runs
         w = np.empty((self.n_w, n))
-        for mi, p, o, size in self._gather:
-            w[o:o + size] = np.asarray(u[mi][p], dtype=float).reshape(n, size).T
+        for (mi, p, o, size), a in zip(self._gather, arrays):
+            w[o:o + size] = np.asarray(a, dtype=float).reshape(n, size).T
+        if keep:
+            self._w_kept = (arrays, w)
         return w
 
     def _apply(self, terms, x, u, rows: int, x_next):
+        """``sparse_affine`` at the engine's state ``x``: its columns of the subsystem's states gathered run-last,
+        unless ``x`` is the state this subsystem stepped to last (whose states it keeps so laid out)."""
         from ..kernels.linear import sparse_affine
 
         n = self.members[0].n_runs
         out = np.empty((rows, n))
-        sparse_affine(x, self.cols, self._w(u), *terms, out, np.empty((len(self.cols), n)), x_next)
+        have = x is self._x_of
+        xs = self._xs if have else np.empty((len(self.cols), n))
+        sparse_affine(x, self.cols, self._w(u, keep=x_next is self._none), *terms, out, xs, x_next, have)
+        if not have:
+            self._x_of, self._xs = x, xs
         return out
 
     def output(self, x, u) -> list[dict[str, np.ndarray]]:
@@ -263,7 +280,8 @@ class LinearSubsystem:
 
     def step(self, x, u, x_next) -> None:
         """Write the members' states at ``t + h`` into ``x_next`` (RK4 with ``u`` held)."""
-        self._apply(self._step_terms, x, u, len(self.cols), x_next)
+        xs = self._apply(self._step_terms, x, u, len(self.cols), x_next)
+        self._x_of, self._xs = x_next, xs  # (nothing else writes these columns of x_next)
 
 
 def _sparse(Mx, Mw, c):

@@ -40,12 +40,12 @@ def matvec2(M1, v1, M2, v2, second, out):
 
 
 @jit
-def sparse_affine(x, xcols, w, rows, cols, per_run, shared, vals, c, c_rows, out, xs, x_next):
+def sparse_affine(x, xcols, w, rows, cols, per_run, shared, vals, c, c_rows, out, xs, x_next, gathered):
     """``out[i, r] = sum_k v_k(r) s[cols[k], r] + c[i, r]`` over the entries ``k`` of row ``i`` (in order),
     with ``s`` the sources of run ``r``: its states ``x[r, xcols]`` then its inputs ``w[:, r]``.
 
     Layout over runs (the run index last, so the loops over runs vectorise): ``w`` (nw, n), ``out`` (p, n),
-    ``xs`` (nx, n) scratch. Only the structural non-zeros of the matrices are stored (``rows``, ``cols``,
+    ``xs`` (nx, n) the states ``x[:, xcols]`` run-last (gathered here unless ``gathered``). Only the structural non-zeros of the matrices are stored (``rows``, ``cols``,
     sorted by row then column); entry ``k`` has the value ``shared[k]`` in every run where ``per_run[k]`` is
     -1, else ``vals[per_run[k], r]`` (``vals`` (nnz_per_run, n)). ``c`` is (p, R), R = 1 or n, added where
     ``c_rows``. With ``x_next`` of the engine's state's shape, the rows are also written to its columns
@@ -53,10 +53,11 @@ def sparse_affine(x, xcols, w, rows, cols, per_run, shared, vals, c, c_rows, out
     """
     n = x.shape[0]
     nx = xcols.shape[0]
-    for j in range(nx):
-        col = xcols[j]
-        for r in range(n):
-            xs[j, r] = x[r, col]
+    if not gathered:
+        for j in range(nx):
+            col = xcols[j]
+            for r in range(n):
+                xs[j, r] = x[r, col]
     out[:, :] = 0.0
     for k in range(rows.shape[0]):
         i = rows[k]
