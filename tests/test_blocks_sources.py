@@ -46,6 +46,23 @@ def test_doublet():
     np.testing.assert_allclose(y[0], want, rtol=0, atol=1e-15)
 
 
+@pytest.mark.parametrize("type_name, params", [
+    ("source.doublet", {"amplitude": [2.0, -0.3], "start_time": [1.0, 0.555], "width": [0.5, 0.33],
+                        "bias": [0.1, -0.0]}),
+    ("source.step", {"step_time": [0.33, 0.555], "initial": [1.0, -0.0], "final": [-1.0, 2.5]}),
+])
+def test_a_source_shared_by_every_run_gives_each_run_its_own_series(type_name, params):
+    """A batch whose runs share the parameters takes the source's shared path (its levels computed once);
+    each run of a batch of different parameters, the per-run path: the same series, bit for bit (times on
+    and between the steps)."""
+    _, batch = series(type_name, {k: PerRun(v) for k, v in params.items()}, h=0.03, n_runs=2)
+    for i in range(2):
+        _, alone = series(type_name, {k: v[i] for k, v in params.items()}, h=0.03, n_runs=3)
+        for row in alone:
+            np.testing.assert_array_equal(np.signbit(row), np.signbit(batch[i]))
+            np.testing.assert_array_equal(row, batch[i])
+
+
 def test_multistep_3211_with_per_run_times():
     times = PerRun([[1.0, 1.3, 1.5, 1.6], [0.5, 0.8, 1.0, 1.1]])
     levels = [1.0, -1.0, 1.0, -1.0]

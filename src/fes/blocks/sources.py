@@ -14,12 +14,26 @@ from __future__ import annotations
 import numpy as np
 
 from ..graph.block import Block, BlockContext, Params, register_block
-from ._base import GenericBlock, ParameterError, compact, real, reached, scalar, text
+from ._base import TIME_TOLERANCE, GenericBlock, ParameterError, compact, real, reached, scalar, text
 
 
 def _per_run(y: np.ndarray, n: int) -> np.ndarray:
     """``y`` computed from parameters shared by every run (leading size 1) as the batch's (n,) array."""
     return y if y.shape[0] == n else np.full(n, y[0])
+
+
+def _shared_phases(h: float, switches, params) -> tuple[float, ...] | None:
+    """The thresholds of :func:`reached` (base step ``h``) for the increasing switching times ``switches`` where
+    every one of ``params`` is shared by all runs (compact, leading size 1), else None. A source so shared
+    outputs one of a few arrays, computed once (a signal array is never written into)."""
+    if any(v.shape[0] != 1 for v in params):
+        return None
+    return tuple(float(t[0] - TIME_TOLERANCE * h) for t in switches)
+
+
+def _phase(t: float, thresholds: tuple[float, ...]) -> int:
+    """How many of the increasing thresholds ``t`` has reached (:func:`reached`, as a count)."""
+    return sum(t >= th for th in thresholds)
 
 
 @register_block
@@ -51,10 +65,17 @@ class Step(GenericBlock):
         self.initial = compact(scalar(self, "initial"))
         self.final = compact(scalar(self, "final"))
         self.add_output("y")
+        self._phases = _shared_phases(ctx.base_step, (self.step_time,), (self.step_time, self.initial, self.final))
+        if self._phases is not None:  # one step for every run: its two levels computed once
+            self._levels = [self._y(np.array([p == 1])) for p in range(2)]
+
+    def _y(self, after):
+        return _per_run(np.where(after, self.final, self.initial), self.n_runs)
 
     def output(self, t, x, z, u):
-        y = np.where(reached(t, self.step_time, self.ctx.base_step), self.final, self.initial)
-        return {"y": _per_run(y, self.n_runs)}
+        if self._phases is not None:
+            return {"y": self._levels[_phase(t, self._phases)]}
+        return {"y": self._y(reached(t, self.step_time, self.ctx.base_step))}
 
 
 @register_block
@@ -90,13 +111,23 @@ class Doublet(GenericBlock):
         self.width = compact(scalar(self, "width", positive=True))
         self.bias = compact(scalar(self, "bias"))
         self.add_output("y")
+        t0, w = self.start_time, self.width
+        self._phases = _shared_phases(ctx.base_step, (t0, t0 + w, t0 + 2.0 * w),
+                                      (self.amplitude, t0, w, self.bias))
+        if self._phases is not None:  # one doublet for every run: its four levels computed once
+            self._levels = [self._y(np.array([p == 1]), np.array([p == 2])) for p in range(4)]
+
+    def _y(self, up, down):
+        return _per_run(self.bias + self.amplitude * (up.astype(float) - down.astype(float)), self.n_runs)
 
     def output(self, t, x, z, u):
+        if self._phases is not None:
+            return {"y": self._levels[_phase(t, self._phases)]}
         h = self.ctx.base_step
         t0 = self.start_time
         up = reached(t, t0, h) & ~reached(t, t0 + self.width, h)
         down = reached(t, t0 + self.width, h) & ~reached(t, t0 + 2.0 * self.width, h)
-        return {"y": _per_run(self.bias + self.amplitude * (up.astype(float) - down.astype(float)), self.n_runs)}
+        return {"y": self._y(up, down)}
 
 
 @register_block
