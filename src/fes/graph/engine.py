@@ -35,6 +35,7 @@ plain numpy path (``FES_KERNELS=numpy``) they agree to 1e-9 relative, not bit fo
 
 from __future__ import annotations
 
+import math
 import time as _time
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
@@ -110,6 +111,9 @@ Observer = Callable[[int, float, SignalView], None]
 """An engine observer: ``f(k, t, signals)`` after every major output pass. One that has an attribute ``signals``
 (the ``block.port`` names it reads) lets the blocks skip outputs nobody reads (:meth:`Block.select_outputs`);
 without it every output is computed."""
+
+
+_total = np.add.reduce  # (the ufunc's method: no Python wrapper, as ndarray.sum has)
 
 
 class Engine:
@@ -304,8 +308,9 @@ class Engine:
                                                   {p: sig[src] for p, src in inputs})
                 if self.n_states:
                     x = self._step(t, x, z, sig, stage_plan, stateful, own_rk4, linear)
-                    # A whole-array check is cheap; the per-run one runs only once something went bad.
-                    if not np.isfinite(x).all():
+                    # One sum is finite where every state is (a NaN or an infinity makes it so, or an overflow,
+                    # after which the per-run check finds nothing); the per-run check runs only then.
+                    if not math.isfinite(_total(x, axis=None)):
                         bad = ~np.isfinite(x).all(axis=1)
                         self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, t + h)
                 z.update(z_next)
