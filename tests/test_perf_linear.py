@@ -134,3 +134,59 @@ def test_outputs_nobody_reads_are_not_computed_but_logged_ones_are(mode):
     want = []
     ref.run(0.05, observers=[lambda k, t, view: want.append(view["plant.y"].copy())])
     np.testing.assert_allclose(np.array(seen), np.array(want), rtol=1e-12, atol=1e-15)
+
+
+def _fed(n, feedback=False):
+    """A 2-state plant fed by a doublet through a mux and a matrix gain (linear blocks without states between a
+    held source and the plant); with ``feedback``, the gain's input instead comes from the plant's output
+    through a held rate limiter (the gain is then downstream of the plant)."""
+    rng = np.random.default_rng(7)
+    h = 0.01
+    A = -np.eye(2)[None] * rng.uniform(0.5, 2.0, (n, 1, 1)) + 0.2 * rng.standard_normal((n, 2, 2))
+
+    def mk(t, name, params):
+        return make_block(t, name, params, n_runs=n, base_step=h, use_catalogue=False)
+
+    g = Graph(base_step=h)
+    g.add(mk("source.doublet", "cmd", {"amplitude": 1.0, "start_time": 0.3, "width": 0.5, "bias": 0.0}))
+    g.add(mk("math.mux", "one", {"n": 1}))
+    g.add(mk("math.matrix_gain", "panels", {"K": np.array([[1.0], [-0.5]])}))
+    g.add(mk("dynamics.state_space", "plant", {"A": PerRun(A), "B": PerRun(rng.standard_normal((n, 2, 2))),
+                                                "C": PerRun(rng.standard_normal((n, 3, 2))),
+                                                "D": PerRun(0.1 * rng.standard_normal((n, 3, 2)) * (not feedback)),
+                                                "x0": 0.0}))  # (no feedthrough in the loop)
+    g.connect("one.y", "panels.u")
+    g.connect("panels.y", "plant.u")
+    if feedback:
+        g.add(mk("math.demux", "first", {"n": 3}))
+        g.add(mk("nonlinear.rate_limiter", "held", {"rate": 5.0, "falling_rate": 0.0, "initial": 0.0,
+                                                     "sample_time": 0.02}))
+        g.add(mk("math.sum", "err", {"signs": "+-"}))
+        g.connect("plant.y", "first.u")
+        g.connect("first.y1", "held.u")
+        g.connect("cmd.y", "err.in1")
+        g.connect("held.y", "err.in2")
+        g.connect("err.y", "one.in1")
+    else:
+        g.connect("cmd.y", "one.in1")
+    return g
+
+
+@pytest.mark.parametrize("feedback", [False, True])
+def test_linear_blocks_feeding_the_subsystem_join_it_unless_downstream_of_it(mode, feedback):
+    """The mux and the gain between the source and the plant join the subsystem (its input is then the
+    doublet alone) and their logged outputs are computed with its own; fed back from the plant through a held
+    block they stay outside. Either way RK4's results, against the stage-by-stage numpy path."""
+    mode("numba")
+    eng = Engine(_fed(6, feedback))
+    (members,) = eng.schedule.groups.values()
+    absorbed = {"one", "panels"} <= set(members)
+    assert absorbed != feedback
+    log = ["plant.y", "panels.y", "one.y"]
+    got = eng.run(2.0, log=log)
+    mode("numpy")
+    want = Engine(_fed(6, feedback)).run(2.0, log=log)
+    scale = np.abs(want.final_state).max()
+    assert np.max(np.abs(got.final_state - want.final_state)) < 1e-12 * scale
+    for name in log:
+        np.testing.assert_allclose(got.signals[name], want.signals[name], rtol=1e-6, atol=1e-7)

@@ -20,7 +20,8 @@ elementwise sum per run, so a run gives the same bits alone or inside a batch.
 
 The engine forms a subsystem only on the compiled path (:mod:`fes.kernels`) and only where it covers every
 stage-varying call and every state the engine integrates itself (one subsystem per graph, or none); blocks
-that integrate themselves (RCAM) are outside it.
+that integrate themselves (RCAM) are outside it. Linear blocks without states that feed only the subsystem,
+from signals that do not depend on it (gains and muxes between a source and the plants), join it.
 """
 
 from __future__ import annotations
@@ -37,15 +38,40 @@ def subsystem_members(graph: Graph, sched: Schedule, stateful: list[str]) -> tup
     block in ``stateful`` (those the engine's RK4 integrates), if each of them is linear, continuous (not held,
     no sample time) and time-invariant."""
     names = list(dict.fromkeys([c.block for c in sched.calls if c.stage_varying and not c.members] + stateful))
-    if not names:
+    if not names or not all(_linear(graph.blocks[name]) for name in names):
         return None
-    for name in names:
-        b = graph.blocks[name]
-        if b.held or b.sample_time is not None or b.time_varying or type(b).linear_form is Block.linear_form:
-            return None
-        if b.linear_form() is None:
-            return None
-    return tuple(names)
+    return tuple(_with_feeders(graph, names))
+
+
+def _linear(b: Block) -> bool:
+    return (not b.held and b.sample_time is None and not b.time_varying
+            and type(b).linear_form is not Block.linear_form and b.linear_form() is not None)
+
+
+def _with_feeders(graph: Graph, names: list[str]) -> list[str]:
+    """``names`` and the linear blocks without states that feed only them, from signals that do not depend on
+    them (the plant grid's mux and gains between a source and its plants): their outputs come with the
+    subsystem's, and their input is its input, one signal instead of several; never a block downstream of the
+    subsystem, which would put the subsystem's inputs after its outputs."""
+    readers: dict[str, set[str]] = {}
+    for (dst, _), (src, _) in graph.wires.items():
+        readers.setdefault(src, set()).add(dst)
+    downstream, todo = set(names), list(names)
+    while todo:
+        for dst in readers.get(todo.pop(), ()):
+            if dst not in downstream:
+                downstream.add(dst)
+                todo.append(dst)
+    members = set(names)
+    grown = True
+    while grown:
+        grown = False
+        for name, b in graph.blocks.items():
+            if (name not in members and name not in downstream and not b.n_states and readers.get(name)
+                    and readers[name] <= members and _linear(b)):
+                members.add(name)
+                grown = True
+    return [name for name in graph.blocks if name in members and name not in names] + names
 
 
 def _mm(A, B):
