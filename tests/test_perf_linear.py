@@ -136,13 +136,16 @@ def test_outputs_nobody_reads_are_not_computed_but_logged_ones_are(mode):
     np.testing.assert_allclose(np.array(seen), np.array(want), rtol=1e-12, atol=1e-15)
 
 
-def _fed(n, feedback=False):
+def _fed(n, feedback=False, unstable=None):
     """A 2-state plant fed by a doublet through a mux and a matrix gain (linear blocks without states between a
     held source and the plant); with ``feedback``, the gain's input instead comes from the plant's output
-    through a held rate limiter (the gain is then downstream of the plant)."""
+    through a held rate limiter (the gain is then downstream of the plant); run ``unstable`` with a pole at
+    +900 rad/s."""
     rng = np.random.default_rng(7)
     h = 0.01
     A = -np.eye(2)[None] * rng.uniform(0.5, 2.0, (n, 1, 1)) + 0.2 * rng.standard_normal((n, 2, 2))
+    if unstable is not None:
+        A[unstable] = np.diag([900.0, -1.0])  # RK4 multiplies it by 445 a step: inf some 1.2 s after the input
 
     def mk(t, name, params):
         return make_block(t, name, params, n_runs=n, base_step=h, use_catalogue=False)
@@ -190,3 +193,51 @@ def test_linear_blocks_feeding_the_subsystem_join_it_unless_downstream_of_it(mod
     assert np.max(np.abs(got.final_state - want.final_state)) < 1e-12 * scale
     for name in log:
         np.testing.assert_allclose(got.signals[name], want.signals[name], rtol=1e-6, atol=1e-7)
+
+
+class _Watch:
+    """An observer that reads nothing: it keeps the engine on its step-by-step path."""
+
+    signals = ()
+
+    def __call__(self, k, t, view):
+        pass
+
+
+@pytest.mark.parametrize("n_runs, duration, decimation", [(6, 2.0, 1), (131, 1.37, 3)])
+def test_a_subsystem_nobody_reads_is_advanced_many_steps_a_call_to_the_same_bits(mode, n_runs, duration,
+                                                                                    decimation):
+    """Read by no block (only logged), the subsystem is advanced many steps a call: its logs (several ports,
+    decimated) and final states are those of the step-by-step path, bit for bit, for runs that do not fill
+    the last tile and a number of steps that does not fill the last chunk."""
+    mode("numba")
+    eng = Engine(_fed(n_runs))
+    assert eng._ahead([]) is not None
+    log = ["plant.y", "panels.y", "cmd.y"]
+    got = eng.run(duration, log=log, decimation=decimation)
+    want = eng.run(duration, log=log, decimation=decimation, observers=[_Watch()])
+    assert list(got.signals) == log
+    for name in log:
+        assert got.signals[name].flags.c_contiguous
+        np.testing.assert_array_equal(got.signals[name], want.signals[name])
+    np.testing.assert_array_equal(got.final_state, want.final_state)
+    assert np.abs(got.final_state).max() > 0.01
+
+
+def test_a_diverging_run_of_the_many_steps_path_is_marked_as_on_the_step_by_step_path(mode):
+    """An unstable plant in one run overflows: the run is marked diverged at the same time, on the same state,
+    as the step-by-step engine marks it; the other runs are untouched."""
+
+    mode("numba")
+    got = Engine(_fed(4, unstable=2)).run(1.5, log=["plant.y"])
+    want = Engine(_fed(4, unstable=2)).run(1.5, log=["plant.y"], observers=[_Watch()])
+    assert list(got.diverged) == [False, False, True, False] == list(want.diverged)
+    assert got.diverged_time[2] == want.diverged_time[2] < 1.5
+    assert got.diverged_signal == want.diverged_signal and got.diverged_signal[2].startswith("plant.state")
+    np.testing.assert_array_equal(got.signals["plant.y"][[0, 1, 3]], want.signals["plant.y"][[0, 1, 3]])
+
+
+def test_a_subsystem_read_by_a_block_or_watched_is_advanced_step_by_step(mode):
+    mode("numba")
+    assert Engine(_fed(3, feedback=True))._ahead([]) is None
+    assert Engine(_fed(3))._ahead([_Watch()]) is None

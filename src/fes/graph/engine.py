@@ -242,14 +242,19 @@ class Engine:
             self._check_signal(name)
         n_log = n_steps // decimation + 1
         N = self.n_runs
-        recorder = _Recorder({name: self._port(name).shape for name in log}, N, n_log)
         observers = list(observers)
         blocks = self.graph.blocks
         h = self.h
         self._select_outputs(log, observers)
+        # a linear subsystem nobody reads during the run is advanced many steps a call, writing its own logs
+        ahead = self._ahead(observers)
+        own_log, own_logs = (None, {}) if ahead is None else ahead[1].log_arrays(N, n_log)
+        recorder = _Recorder({name: self._port(name).shape for name in log if name not in own_logs}, N, n_log)
         # what each call needs, resolved once (bound methods now: a wrapper installed on a block before the
         # run, such as the campaign's design guard, is what gets called)
         plan = self._plan(self.schedule.calls)
+        if ahead is not None:
+            plan = [entry for entry in plan if entry[0] != ahead[0]]
         stage_plan = self._plan(self.schedule.stage_calls)
         updates = []
         for name in self._updating:
@@ -279,6 +284,10 @@ class Engine:
                     and name not in in_linear]  # fmt: skip
         own_rk4 = [(name, self._slices[name]) for name in self._own_rk4]
         linear = [(self._fused[g], tuple(self._inputs[m] for m in members)) for g, members in self._linear]
+        steps = None
+        if ahead is not None:
+            linear = []
+            steps, ahead_inputs = ahead[1].steps(x), ahead[2]
         t0 = _time.perf_counter()
 
         with np.errstate(all="ignore"):
@@ -289,6 +298,18 @@ class Engine:
                     self._pass(plan, t, x, z, sig, major=k, check=False)
                 if k % decimation == 0:
                     recorder.record(sig)
+                if steps is not None:
+                    steps.take([{p: sig[src] for p, src in i} for i in ahead_inputs],
+                               k // decimation if k % decimation == 0 else -1)
+                    if steps.full or k == n_steps:
+                        runs, at = steps.advance(own_log, last=k == n_steps)
+                        steps.states_into(x)
+                        if runs.size:
+                            bad = np.zeros(N, dtype=bool)
+                            bad[runs] = True
+                            when = np.zeros(N)
+                            when[runs] = (at + 1) * h
+                            self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, when)
                 for obs in observers:
                     obs(k, t, view)
                 if progress is not None and k % 256 == 0:
@@ -306,7 +327,7 @@ class Engine:
                         else:
                             z_next[name] = update(t, x[:, sl] if sl is not None else None, z[name],
                                                   {p: sig[src] for p, src in inputs})
-                if self.n_states:
+                if stateful or own_rk4 or linear:
                     x = self._step(t, x, z, sig, stage_plan, stateful, own_rk4, linear)
                     # One sum is finite where every state is (a NaN or an infinity makes it so, or an overflow,
                     # after which the per-run check finds nothing); the per-run check runs only then.
@@ -315,6 +336,8 @@ class Engine:
                         self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, t + h)
                 z.update(z_next)
         logs = recorder.finish()
+        if own_logs:
+            logs = {name: logs[name] if name in logs else np.ascontiguousarray(own_logs[name]) for name in log}
         wall = _time.perf_counter() - t0
         if progress is not None:
             progress(n_steps, n_steps)
@@ -361,6 +384,18 @@ class Engine:
                 b.select_outputs(ports)
                 if ports is not None:
                     self._selected[name] = ports
+
+    def _ahead(self, observers):
+        """The graph's linear subsystem as (group name, subsystem, inputs per member) where it can be advanced
+        many steps a call (:meth:`fes.graph.linear.LinearSubsystem.steps`): no block outside it reads it and
+        no observer watches the run; else None."""
+        if len(self._linear) != 1 or observers:
+            return None
+        g, members = self._linear[0]
+        inside = set(members)
+        if any(src[0] in inside and dst not in inside for (dst, _), src in self.graph.wires.items()):
+            return None
+        return g, self._fused[g], tuple(self._inputs[m] for m in members)
 
     def _flat_inputs(self, group) -> tuple | None:
         """The signal keys of a fused group's inputs, member by member, where it takes flat lists (None where
@@ -487,10 +522,12 @@ class Engine:
         return dx
 
     def _mark_diverged(self, bad, diverged, diverged_time, diverged_signal, x, t) -> None:
+        """Mark the runs ``bad`` that had not diverged yet, at time ``t`` (s; or per run, an (n_runs,) array),
+        naming the first state of ``x`` not finite."""
         new = np.flatnonzero(bad & ~diverged)
         for i in new:
             diverged[i] = True
-            diverged_time[i] = t
+            diverged_time[i] = t if np.ndim(t) == 0 else t[i]
             row = x[i]
             for name, sl in self._slices.items():
                 cols = np.flatnonzero(~np.isfinite(row[sl]))

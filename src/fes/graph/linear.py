@@ -245,6 +245,7 @@ class LinearSubsystem:
         #: the engine state whose subsystem states ``_xs`` (n_states, n_runs) holds; the output call's inputs
         self._x_of, self._xs = None, None
         self._w_kept = None
+        self._tiled = None  # the terms tiled for Steps, for the outputs selected
         self.select_outputs(None)
 
     def select_outputs(self, wanted) -> None:
@@ -261,6 +262,7 @@ class LinearSubsystem:
         self._output_terms = _sparse(Yx[:, rows], Yw[:, rows], yc[:, rows])
         self._ports = ports
         self.n_y = start
+        self._tiled = None
 
     def _w(self, u, keep: bool) -> np.ndarray:
         """The inputs from outside as (n_w, n_runs). The output call keeps them (``keep``) for the step of the
@@ -309,6 +311,79 @@ class LinearSubsystem:
         xs = self._apply(self._step_terms, x, u, len(self.cols), x_next)
         self._x_of, self._xs = x_next, xs  # (nothing else writes these columns of x_next)
 
+    # -- many steps at a time, where nothing reads the subsystem during them ----------------------------------
+    def log_arrays(self, n_runs: int, n_log: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """The float32 log of the selected outputs, (n_runs, n_log, n_y), that :class:`Steps` writes, and its
+        part for each port as ``{"block.port": (n_runs, n_log, *shape)}`` (views)."""
+        from .engine import _log_arrays
+
+        Y = _log_arrays({"": (n_runs, n_log, self.n_y)})[""]
+        return Y, {f"{self.names[mi]}.{p}": Y[:, :, start:start + size].reshape(n_runs, n_log, *shape)
+                   for mi, p, start, size, shape in self._ports}
+
+    def steps(self, x) -> "Steps":
+        """The subsystem advanced from the engine's state ``x`` many steps a call (:class:`Steps`)."""
+        from ..kernels.linear import TILE
+
+        n = self.members[0].n_runs
+        tiles = -(-n // TILE)
+        if self._tiled is None:
+            self._tiled = (_tiled(self._step_terms, tiles, TILE), _tiled(self._output_terms, tiles, TILE))
+        self._x_of = self._xs = None
+        return Steps(self, np.ascontiguousarray(x[:, self.cols].T), tiles * TILE)
+
+
+class Steps:
+    """A linear subsystem's states advanced by :func:`fes.kernels.linear.affine_steps`: the engine gives it
+    each major step's inputs (:meth:`take`), and every ``length`` steps (:meth:`advance`) it computes their
+    outputs, writing those logged into its log, and its states over them."""
+
+    def __init__(self, sub: LinearSubsystem, xs: np.ndarray, width: int):
+        n = xs.shape[1]
+        self.sub, self.xs = sub, xs
+        # a chunk's inputs: at most some 2 MB of them, the tiles' padding zero
+        self.length = int(max(1, min(64, (2 << 20) // (8 * max(sub.n_w, 1) * width))))
+        self.W = np.zeros((self.length, sub.n_w, width))
+        self.log_rows = np.full(self.length, -1, dtype=np.int64)
+        self.bad = np.full(n, -1, dtype=np.int64)
+        self.taken = 0
+        self.first_step = 0  # the major step of the chunk's first inputs
+
+    def take(self, u, log_row: int) -> None:
+        """The inputs of the next major step (``u`` per member, as :meth:`LinearSubsystem.output` takes them),
+        and its row of the log (-1: not logged)."""
+        s = self.taken
+        n = self.xs.shape[1]
+        for mi, p, o, size in self.sub._gather:
+            self.W[s, o:o + size, :n] = np.asarray(u[mi][p], dtype=float).reshape(n, size).T
+        self.log_rows[s] = log_row
+        self.taken = s + 1
+
+    @property
+    def full(self) -> bool:
+        return self.taken == self.length
+
+    def advance(self, Y: np.ndarray, last: bool = False) -> np.ndarray:
+        """The outputs and states of the steps taken (the state after the last of them too, unless ``last``);
+        returns the runs whose states stopped being finite and the step after which, as (runs, steps)."""
+        from ..kernels.linear import affine_steps
+
+        m = self.taken
+        if m:
+            step, out = self.sub._tiled
+            self.bad[:] = -1
+            affine_steps(self.xs, self.W, m, not last, *step, *out, Y, self.log_rows, self.bad)
+        runs = np.flatnonzero(self.bad >= 0)
+        steps = self.first_step + self.bad[runs]
+        self.first_step += m
+        self.taken = 0
+        self.log_rows[:] = -1
+        return runs, steps
+
+    def states_into(self, x: np.ndarray) -> None:
+        """Write the subsystem's states into its columns of the engine's state ``x``."""
+        x[:, self.sub.cols] = self.xs.T
+
 
 def _sparse(Mx, Mw, c):
     """The terms of ``Mx x + Mw w + c`` (per run, R x p x ...) for :func:`fes.kernels.linear.sparse_affine`:
@@ -326,3 +401,19 @@ def _sparse(Mx, Mw, c):
         cT = np.ascontiguousarray(cT[:, :1])
     return (rows.astype(np.int64), cols.astype(np.int64), per_run, np.ascontiguousarray(v[0]), vals, cT,
             np.any(cT != 0, axis=1))
+
+
+def _tiled(terms, tiles: int, tile: int):
+    """:func:`_sparse`'s terms with the per-run values and the constant laid out by tiles of runs, (tiles, rows,
+    tile), the padding zero (for :func:`fes.kernels.linear.affine_steps`)."""
+    rows, cols, per_run, shared, vals, c, c_rows = terms
+
+    def by_tiles(a):
+        n = a.shape[1]
+        out = np.zeros((a.shape[0], tiles * tile))
+        out[:, :n] = a
+        return np.ascontiguousarray(out.reshape(a.shape[0], tiles, tile).transpose(1, 0, 2))
+
+    n = tiles * tile
+    return (rows, cols, per_run, shared, by_tiles(vals) if vals.shape[0] else np.zeros((tiles, 0, tile)),
+            by_tiles(c if c.shape[1] > 1 else np.broadcast_to(c, (c.shape[0], n))), c_rows)

@@ -10,6 +10,8 @@ non-zeros with the run index innermost.
 
 from __future__ import annotations
 
+import numpy as np
+
 from . import jit
 
 
@@ -103,3 +105,90 @@ def rate_limit(prev, target, up, down, out):
             out[i] = p - b
         else:
             out[i] = t
+
+
+#: runs per tile of :func:`affine_steps` (a compile-time constant, so that its loops vectorise)
+TILE = 128
+
+
+@jit(inline=True)
+def _tile_affine(S, rows, cols, per_run, shared, vals, c, c_rows, acc):
+    """``acc = M s + c`` over one tile of runs: the arithmetic of :func:`sparse_affine` (the same sums in the
+    same order), from the tile's sources ``S`` (states, then inputs; (n_sources, TILE)), per-run values
+    ``vals`` (nnz_per_run, TILE) and constants ``c`` (p, TILE)."""
+    p = acc.shape[0]
+    for i in range(p):
+        o = acc[i]
+        for q in range(TILE):
+            o[q] = 0.0
+    for k in range(rows.shape[0]):
+        o = acc[rows[k]]
+        src = S[cols[k]]
+        pr = per_run[k]
+        if pr < 0:
+            v = shared[k]
+            for q in range(TILE):
+                o[q] += v * src[q]
+        else:
+            vk = vals[pr]
+            for q in range(TILE):
+                o[q] += vk[q] * src[q]
+    for i in range(p):
+        if c_rows[i]:
+            o = acc[i]
+            ci = c[i]
+            for q in range(TILE):
+                o[q] += ci[q]
+
+
+@jit
+def affine_steps(xs, W, m, advance_last, srows, scols, sper, sshared, svals, sc, scr,
+                 orows, ocols, oper, oshared, ovals, oc, ocr, Y, log_rows, bad):
+    """``m`` steps of a linear subsystem nothing reads during them: at step ``s`` the outputs ``C x + D w[s] +
+    e`` (written as float32 into ``Y[r, log_rows[s], :]`` where ``log_rows[s] >= 0``), then the state ``M x +
+    N w[s] + c`` (except after the last step unless ``advance_last``); the same numbers as one call of
+    :func:`sparse_affine` a step, computed a tile of runs over all ``m`` steps at a time, so that the tile's
+    matrices stay in the caches instead of being read from memory once a step.
+
+    ``xs`` (nx, n) the states (run-last; updated); ``W`` (m, nw, n_tiles * TILE) the inputs; the terms as
+    :func:`sparse_affine`'s with ``vals`` and ``c`` tiled, (n_tiles, rows, TILE); ``Y`` (n, T, ny); ``bad``
+    (n,) gets the first step ``s`` after which a run's state is not finite (where it is still -1).
+    """
+    nx, n = xs.shape
+    nw = W.shape[1]
+    ny = Y.shape[2]
+    S = np.zeros((nx + nw, TILE))
+    nxt = np.empty((nx, TILE))
+    y = np.empty((ny, TILE))
+    check = np.empty(TILE)
+    for b in range(ovals.shape[0]):
+        r0 = b * TILE
+        width = min(TILE, n - r0)
+        for j in range(nx):
+            for q in range(width):
+                S[j, q] = xs[j, r0 + q]
+            for q in range(width, TILE):
+                S[j, q] = 0.0
+        for s in range(m):
+            for j in range(nw):
+                S[nx + j] = W[s, j, r0:r0 + TILE]
+            row = log_rows[s]
+            if row >= 0 and ny:
+                _tile_affine(S, orows, ocols, oper, oshared, ovals[b], oc[b], ocr, y)
+                for q in range(width):
+                    for i in range(ny):
+                        Y[r0 + q, row, i] = y[i, q]
+            if s < m - 1 or advance_last:
+                _tile_affine(S, srows, scols, sper, sshared, svals[b], sc[b], scr, nxt)
+                for q in range(TILE):
+                    check[q] = 0.0
+                for j in range(nx):
+                    for q in range(TILE):
+                        S[j, q] = nxt[j, q]
+                        check[q] += nxt[j, q] * 0.0  # NaN where a state is not finite
+                for q in range(width):
+                    if check[q] != 0.0 and bad[r0 + q] < 0:
+                        bad[r0 + q] = s
+        for j in range(nx):
+            for q in range(width):
+                xs[j, r0 + q] = S[j, q]
