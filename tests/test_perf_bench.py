@@ -80,10 +80,13 @@ def test_bench_sensor_rate_variant_and_pseudolinear():
 
 def test_plant_grid_agrees_with_python_control():
     """Like for like: the grid's plants alone in the engine and in python-control (c2d, forced_response) give
-    the same outputs to RK4's error and the log's float32, and the figure is their per-plant-step ratio."""
+    the same outputs to RK4's error and the log's float32, and the figure is the median of the rounds'
+    per-plant-step ratios."""
     from fes import bench
 
-    grid = bench.plant_grid(n_plants=3, duration=8.0, control_plants=3, repeats=1)
-    assert grid["plants"] == 3 and grid["python_control"]["plants_timed"] == 3
+    grid = bench.plant_grid(n_plants=3, duration=8.0, control_plants=2, repeats=3)
+    assert grid["plants"] == 3 and grid["python_control"]["plants_timed"] == 2
     assert grid["max_difference_relative_to_peak"] < 1e-6
-    assert grid["speedup"] == pytest.approx(grid["python_control"]["per_plant_step_s"] / grid["fes"]["per_plant_step_s"])
+    assert len(grid["round_ratios"]) == 3 and grid["speedup"] == sorted(grid["round_ratios"])[1]
+    one = bench.plant_grid(n_plants=3, duration=8.0, control_plants=2, repeats=1)
+    assert one["speedup"] == pytest.approx(one["python_control"]["per_plant_step_s"] / one["fes"]["per_plant_step_s"])

@@ -21,7 +21,9 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     Like for like with python-control: the 940 linear plants of the flight-envelope grid alone (14 states, 8
     inputs, 25 outputs, one per run) under an aileron doublet, every output logged, against a loop of
     python-control's ``c2d`` (zero-order hold) and ``forced_response`` over the same plants and held input
-    (timed on a subset, scaled per plant); the outputs agree to RK4's error.
+    (timed on a subset, scaled per plant), in seven rounds of both back to back, the ratio the median of the
+    rounds'; the outputs agree to RK4's error. Nothing reads the plants during the run, so the engine advances
+    them many steps a call (:meth:`fes.graph.linear.LinearSubsystem.steps`).
 ``pseudolinear``
     The pseudo-linear assessment as the shipped campaign ``pseudolinear`` runs it: every plant of the
     flight-envelope grid (940 trimmed and linearised RCAM points, one per run) behind the nonlinear servo
@@ -322,11 +324,12 @@ def _grid_inputs(t: np.ndarray, n_inputs: int) -> np.ndarray:
 
 
 def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plants: int = 16,
-               repeats: int = 3) -> dict:
+               repeats: int = 7) -> dict:
     """Like for like with python-control: the grid's linear plants alone (14 states, 8 inputs, 25 outputs,
     one per run) under the aileron doublet, every output logged every 0.01 s, against a loop of python-control's
-    ``c2d`` and ``forced_response`` over the same plants and input; their outputs compared; medians of
-    ``repeats``."""
+    ``c2d`` and ``forced_response`` over the same plants and input; their outputs compared. Each of ``repeats``
+    rounds times both back to back; the figures are medians, the ratio the median of the rounds' ratios (the
+    machine's speed drifts by a factor of two within minutes, and the two respond to it differently)."""
     import control
 
     from .graph import Engine, Graph
@@ -369,6 +372,7 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
         ctl_walls.append(time.perf_counter() - t0)
     steps = res.n_steps
     t_eng, t_ctl = float(np.median(walls)), float(np.median(ctl_walls))
+    round_ratios = [(c / len(rows)) / (e / n) for e, c in zip(walls, ctl_walls)]
     y_eng = np.asarray(res.signals["plant.y"], dtype=float)[rows]  # (plants, T, 25)
     y_ctl = np.stack(ys).transpose(0, 2, 1)
     scale = np.abs(y_ctl).max(axis=1, keepdims=True) + 1e-12
@@ -377,7 +381,7 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
             "fes": {"wall_s": t_eng, "per_plant_step_s": eng_per, "integrator": "RK4, inputs held"},
             "python_control": {"plants_timed": int(len(rows)), "wall_s": t_ctl, "per_plant_step_s": ctl_per,
                                "integrator": "c2d (zero-order hold, exact) and forced_response"},
-            "speedup": ctl_per / eng_per,
+            "speedup": float(np.median(round_ratios)), "round_ratios": round_ratios,
             "max_difference_relative_to_peak": float(np.max(np.abs(y_eng - y_ctl) / scale)),
             "note": "the same plants and held input in both: the outputs differ by RK4's error and the "
                     "log's float32"}  # fmt: skip
@@ -547,7 +551,8 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
         say("plant grid against python-control ...")
         grid = plant_grid()
         report["measurements"].append({"measurement": "plant_grid", "fes": grid["fes"], "peer": grid["python_control"],
-                                       "ratio": grid["speedup"], "targets": {"min": 100.0, "met": grid["speedup"] >= 100},
+                                       "ratio": grid["speedup"], "round_ratios": grid["round_ratios"],
+                                       "targets": {"min": 100.0, "met": grid["speedup"] >= 100},
                                        "details": grid})  # fmt: skip
         say("pseudo-linear assessment's closed loop against python-control ...")
         pl = pseudolinear()
