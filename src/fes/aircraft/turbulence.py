@@ -307,8 +307,11 @@ class WindBlock(Block):
         #: the compiled Dryden step (fes.kernels.wind), or None for numpy
         self._kernel = None
         if kernels.enabled() and self._turbulent:
+            from ..kernels.wind import dryden_step
+
             self._kernel = (np.ascontiguousarray(compact(self._wingspan)), float(W20[self.intensity]),
                             np.ascontiguousarray(_TABLE_SIGMA_FT_S[self.intensity], dtype=float))
+            self._dryden_step = dryden_step  # (an import in the step costs a microsecond or two)
 
     def _white_noise(self) -> NoiseBuffer:
         """The turbulence's white noise from the start of its streams."""
@@ -395,8 +398,7 @@ class WindBlock(Block):
 
     def _update_kernel(self, t, z, u):
         """:meth:`update` with the compiled Dryden step (fes.kernels.wind); the same numbers."""
-        from ..kernels.wind import dryden_step as step
-
+        step = self._dryden_step
         dt = self.sample_time
         n = self.n_runs
         tas, alt = (_runs(u[p], n) for p in ("tas", "altitude"))

@@ -96,15 +96,16 @@ class _StateSpaceCore:
         # the compiled products (fes.kernels.linear): the same sums in the same order, one call
         self._kernel = kernels.enabled()
         if self._kernel:
+            from ..kernels.linear import matvec2
+
             self._M = tuple(np.ascontiguousarray(compact(M), dtype=float) for M in (A, B, C, D))
+            self._matvec2 = matvec2  # (an import in the step costs a microsecond or two)
 
     def _products(self, M1, v1, M2, v2, second, p):
-        from ..kernels.linear import matvec2
-
         if v1 is None:  # no state: the engine passes none
             v1 = np.empty((v2.shape[0], 0))
         out = np.empty((v1.shape[0], p))
-        matvec2(M1, np.ascontiguousarray(v1, dtype=float), M2, np.ascontiguousarray(v2, dtype=float), second, out)
+        self._matvec2(M1, np.ascontiguousarray(v1, dtype=float), M2, np.ascontiguousarray(v2, dtype=float), second, out)
         return out
 
     def linear_form(self) -> LinearForm:

@@ -59,6 +59,10 @@ class RateLimiter(GenericBlock):
         from .. import kernels
 
         self._kernel = kernels.enabled()
+        if self._kernel:
+            from ..kernels.linear import rate_limit
+
+            self._rate_limit = rate_limit  # (an import in the step costs a microsecond or two)
         self.add_input("u")
         self.add_output("y", feedthrough=("u",))
 
@@ -72,10 +76,8 @@ class RateLimiter(GenericBlock):
     def _step(self, z, u) -> np.ndarray:
         prev, target = z["y"], u["u"]
         if self._kernel:
-            from ..kernels.linear import rate_limit
-
             out = np.empty(self.n_runs)
-            rate_limit(prev, np.ascontiguousarray(target, dtype=float), self.up, self.down, out)
+            self._rate_limit(prev, np.ascontiguousarray(target, dtype=float), self.up, self.down, out)
             return out
         return np.where(
             target - prev > self.up, prev + self.up, np.where(prev - target > self.down, prev - self.down, target)

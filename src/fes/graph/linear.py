@@ -22,6 +22,12 @@ The engine forms a subsystem only on the compiled path (:mod:`fes.kernels`) and 
 stage-varying call and every state the engine integrates itself (one subsystem per graph, or none); blocks
 that integrate themselves (RCAM) are outside it. Linear blocks without states that feed only the subsystem,
 from signals that do not depend on it (gains and muxes between a source and the plants), join it.
+
+Where nothing reads the subsystem during the run (no block outside it, no observer: the plant grid's plants
+under a doublet, only logged), the engine advances it many steps a call (:class:`Steps`): it gathers each
+major step's inputs, then one compiled call computes a tile of runs over all of them, the tile's matrices
+staying in the cache instead of streaming from memory once a step, and writes the logged outputs itself.
+The sums are those of the step-by-step path, in the same order: the same bits.
 """
 
 from __future__ import annotations
@@ -242,6 +248,9 @@ class LinearSubsystem:
             self._all_ports.append((index[m], p, start, size, port.shape))
             start += size
         self._none = np.empty((0, 0))
+        from ..kernels.linear import sparse_affine
+
+        self._sparse_affine = sparse_affine  # (an import in the step costs a microsecond or two)
         #: the engine state whose subsystem states ``_xs`` (n_states, n_runs) holds; the output call's inputs
         self._x_of, self._xs = None, None
         self._w_kept = None
@@ -282,13 +291,11 @@ class LinearSubsystem:
     def _apply(self, terms, x, u, rows: int, x_next):
         """``sparse_affine`` at the engine's state ``x``: its columns of the subsystem's states gathered run-last,
         unless ``x`` is the state this subsystem stepped to last (whose states it keeps so laid out)."""
-        from ..kernels.linear import sparse_affine
-
         n = self.members[0].n_runs
         out = np.empty((rows, n))
         have = x is self._x_of
         xs = self._xs if have else np.empty((len(self.cols), n))
-        sparse_affine(x, self.cols, self._w(u, keep=x_next is self._none), *terms, out, xs, x_next, have)
+        self._sparse_affine(x, self.cols, self._w(u, keep=x_next is self._none), *terms, out, xs, x_next, have)
         if not have:
             self._x_of, self._xs = x, xs
         return out

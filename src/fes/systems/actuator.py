@@ -345,7 +345,10 @@ class _ServoBank(MemberBank):
     """
 
     def __init__(self, members):
+        from ..kernels.servo import servo_steps
+
         super().__init__(members)
+        self._servo_steps = servo_steps
         n = members[0].n_runs
         # one value per run for every parameter (contiguous: the kernel's arithmetic loop vectorises)
         self.params = tuple(np.ascontiguousarray(np.broadcast_to(self.stack(a), (len(members), n)))
@@ -384,11 +387,9 @@ class _ServoBank(MemberBank):
 
     def step(self, command, ring, k, rod, white):
         """(current, sensed, rod_next, rate_next) (M, n) of step ``k``; the command goes into ``ring``."""
-        from ..kernels.servo import servo_steps
-
         shape = rod.shape
         current, sensed, rod_next, rate_next = (np.empty(shape) for _ in range(4))
-        servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on, *self.params,
+        self._servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on, *self.params,
                     self.whole, self.frac, self.interp, self.length, self.h,
                     current, sensed, rod_next, rate_next)  # fmt: skip
         return current, sensed, rod_next, rate_next

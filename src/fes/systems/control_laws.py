@@ -59,6 +59,7 @@ import numpy as np
 from ..aircraft.rcam import PANEL_SIDE
 from ..blocks._base import ParameterError, compact, sample_time, scalar
 from ..graph.block import Block, BlockContext, Params, register_block
+from ..kernels import row_length
 
 #: the measured signals the laws read, in the order of the linear model's inputs
 MEASUREMENTS = ("p", "q", "r", "phi", "theta", "beta", "cas", "nx")
@@ -301,6 +302,10 @@ class ControlLaws(Block):
 
         #: the compiled update (fes.kernels.laws): parameter, trim and gain tables, or None for numpy
         self._kernel = self._kernel_tables() if kernels.enabled() else None
+        if self._kernel is not None:
+            from ..kernels.laws import law_update
+
+            self._law_update = law_update  # (an import in the step costs a microsecond or two)
 
     def _kernel_tables(self):
         n = self.n_runs
@@ -369,9 +374,6 @@ class ControlLaws(Block):
         return out
 
     def _update_kernel(self, z, u):
-        from ..kernels import row_length
-        from ..kernels.laws import law_update
-
         n = self.n_runs
         # the kernel reads the 12 rows at each run: rows a multiple of 4 KiB apart (512 or 2,048 runs) would
         # share the level-1 cache's sets
@@ -382,7 +384,7 @@ class ControlLaws(Block):
                                          "throttle_integrator", "speed_estimate")}  # fmt: skip
         new["cmd"] = np.empty((n, 8))
         par, trim, bp, gains = self._kernel
-        law_update(inputs, par, trim, bp, gains, float(self.sample_time), self._speed_filter, z["bank_ref"],
+        self._law_update(inputs, par, trim, bp, gains, float(self.sample_time), self._speed_filter, z["bank_ref"],
                    z["pitch_ref"], z["washout"], z["elevator_integrator"], z["throttle_integrator"],
                    z["speed_estimate"], new["bank_ref"], new["pitch_ref"], new["speed_ref"], new["washout"],
                    new["elevator_integrator"], new["throttle_integrator"], new["speed_estimate"], new["cmd"])

@@ -119,6 +119,10 @@ class Pilot(Block):
 
         #: the compiled output (fes.kernels.laws.pilot_output): shapes, demand rows, parameters; or None
         self._kernel = self._kernel_tables() if kernels.enabled() else None
+        if self._kernel is not None:
+            from ..kernels.laws import pilot_output
+
+            self._pilot_output = pilot_output  # (an import in the step costs a microsecond or two)
 
     def _kernel_tables(self):
         from ..kernels import laws as kl
@@ -170,11 +174,9 @@ class Pilot(Block):
 
     def output(self, t, x, z, u):
         if self._kernel is not None:
-            from ..kernels.laws import pilot_output
-
             out = np.empty((4, self.n_runs))
             shapes, rows, mpar = self._kernel
-            pilot_output(float(t), float(self.sample_time), TIME_TOLERANCE, shapes, rows, mpar,
+            self._pilot_output(float(t), float(self.sample_time), TIME_TOLERANCE, shapes, rows, mpar,
                          np.ascontiguousarray(u["phi"], dtype=float), self.bank_gain, self.roll_rate, out)
             return dict(zip(DEMANDS, out))
         n, h = self.n_runs, self.sample_time

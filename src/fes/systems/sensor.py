@@ -211,6 +211,9 @@ class WhiteBank:
         self._initial = np.stack(states) if states else np.zeros((0, self.n_runs, 4), dtype=np.uint64)
         self._states = self._initial.copy()
         self._now = np.zeros((1, len(self.seqs), self.n_runs))  # rows of blocks without noise stay 0
+        from ..kernels.random import normals_rows
+
+        self._normals_rows = normals_rows  # (an import in the step costs a microsecond or two)
         self._compiled = True
 
     def __call__(self, k: int) -> np.ndarray:
@@ -218,8 +221,7 @@ class WhiteBank:
             self._setup()
         if self._compiled:
             if k != self._k:
-                from ..kernels.random import normals_rows
-
+                normals_rows = self._normals_rows
                 if k < self._k:  # a restart: the streams from their start
                     self._states[...] = self._initial
                     self._k = -1
@@ -528,7 +530,10 @@ class _SensorBank(MemberBank):
     """The parameters of M healthy sensors stacked for :func:`fes.kernels.servo.sensor_hits`, and the call."""
 
     def __init__(self, members):
+        from ..kernels.servo import sensor_hits
+
         super().__init__(members)
+        self._sensor_hits = sensor_hits
         n = members[0].n_runs
         self.scale, self.bias, self.a = self.stack("scale_factor"), self.stack("bias"), self.stack("_a")
         self.noise, self.quantum = self.stack("noise"), self.stack("quantum")
@@ -538,14 +543,12 @@ class _SensorBank(MemberBank):
 
     def hit(self, value, white, primed, filt, buf):
         """Readings (M, n) and the next filter states and buffers of one hit; arguments (M, n) and (M, n, L)."""
-        from ..kernels.servo import sensor_hits
-
         y = np.empty(value.shape)
         # without a filter (a delay line) in any member the filter states (buffers) stay as they are, unread
         # (state arrays are never written in place, so the same array serves)
         filt_next = np.empty(value.shape) if self.filtering else filt
         buf_next = np.empty_like(buf) if self.delayed else buf
-        sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
+        self._sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
                     self.filtering, self.whole, self.frac, self.interp, self.length, self.noise, white, self.noise_on,
                     self.quantum, primed, filt, buf, y, filt_next, buf_next)
         return y, {"filter": filt_next, "buffer": buf_next}
