@@ -370,7 +370,7 @@ class Steps:
     def full(self) -> bool:
         return self.taken == self.length
 
-    def advance(self, Y: np.ndarray, last: bool = False) -> np.ndarray:
+    def advance(self, Y: np.ndarray, last: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """The outputs and states of the steps taken (the state after the last of them too, unless ``last``);
         returns the runs whose states stopped being finite and the step after which, as (runs, steps)."""
         from ..kernels.linear import affine_steps

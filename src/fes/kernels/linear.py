@@ -47,12 +47,12 @@ def sparse_affine(x, xcols, w, rows, cols, per_run, shared, vals, c, c_rows, out
     with ``s`` the sources of run ``r``: its states ``x[r, xcols]`` then its inputs ``w[:, r]``.
 
     Layout over runs (the run index last, so the loops over runs vectorise): ``w`` (nw, n), ``out`` (p, n),
-    ``xs`` (nx, n) the states ``x[:, xcols]`` run-last (gathered here unless ``gathered``). Only the structural non-zeros of the matrices are stored (``rows``, ``cols``,
-    sorted by row then column); entry ``k`` has the value ``shared[k]`` in every run where ``per_run[k]`` is
-    -1, else ``vals[per_run[k], r]`` (``vals`` (nnz_per_run, n)). ``c`` is (p, R), R = 1 or n, added where
-    ``c_rows``. With ``x_next`` of the engine's state's shape, the rows are also written to its columns
-    ``xcols`` (a step of the subsystem's states).
-    """
+    ``xs`` (nx, n) the states ``x[:, xcols]`` run-last (gathered here unless ``gathered``). Only the
+    structural non-zeros of the matrices are stored (``rows``, ``cols``, sorted by row then column); entry
+    ``k`` has the value ``shared[k]`` in every run where ``per_run[k]`` is -1, else ``vals[per_run[k], r]``
+    (``vals`` (nnz_per_run, n)). ``c`` is (p, R), R = 1 or n, added where ``c_rows``. With ``x_next`` of the
+    engine's state's shape, the rows are also written to its columns ``xcols`` (a step of the subsystem's
+    states)."""
     n = x.shape[0]
     nx = xcols.shape[0]
     if not gathered:
