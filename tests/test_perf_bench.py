@@ -44,19 +44,24 @@ def test_bench_usage_error():
 
 
 def test_bench_rounds_give_medians():
-    """JSBSim and the closed loop flown in turn: the figure is the median round's, the ratio the median of the
-    rounds' ratios."""
-    r = _fes("bench", "--runs", "3", "--duration", "0.2", "--rounds", "3", "--skip", "hand_numpy", "pseudolinear",
-             "memory", "machine", "--json")
+    """JSBSim and the closed loop flown in turn, each size just after a JSBSim flight of its own: the figure is
+    the median round's, the ratio the median of the rounds' ratios to that size's JSBSim."""
+    r = _fes("bench", "--runs", "3", "4", "--duration", "0.2", "--rounds", "3", "--skip", "hand_numpy",
+             "pseudolinear", "memory", "machine", "--json")
     assert r.returncode == 0, r.stderr
-    (loop,) = json.loads(r.stdout)["measurements"]
-    rates = loop["fes"]["round_rates"]
-    assert len(rates) == 3 and loop["flight_seconds_per_second"] == sorted(rates)[1]
-    peer = loop["peer"]
-    if "error" not in peer:  # JSBSim is in the bench extra
-        assert len(peer["round_rates"]) == 3 and peer["flight_seconds_per_second"] == sorted(peer["round_rates"])[1]
-        ratios = [f / p for f, p in zip(rates, peer["round_rates"])]
-        assert loop["round_ratios"] == pytest.approx(ratios) and loop["ratio"] == pytest.approx(sorted(ratios)[1])
+    loops = json.loads(r.stdout)["measurements"]
+    assert [m["fes"]["n_runs"] for m in loops] == [3, 4]
+    for loop in loops:
+        rates = loop["fes"]["round_rates"]
+        assert len(rates) == 3 and loop["flight_seconds_per_second"] == sorted(rates)[1]
+        peer = loop["peer"]
+        if "error" not in peer:  # JSBSim is in the bench extra
+            assert len(peer["round_rates"]) == 3
+            assert peer["flight_seconds_per_second"] == sorted(peer["round_rates"])[1]
+            ratios = [f / p for f, p in zip(rates, peer["round_rates"])]
+            assert loop["round_ratios"] == pytest.approx(ratios) and loop["ratio"] == pytest.approx(sorted(ratios)[1])
+    if "error" not in loops[0]["peer"]:  # six JSBSim flights, timed apart
+        assert loops[0]["peer"]["round_rates"] != loops[1]["peer"]["round_rates"]
 
 
 def test_bench_sensor_rate_variant_and_pseudolinear():

@@ -12,7 +12,8 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     variant of the data, reported as such).
 ``jsbsim``
     JSBSim's A320 (C++), trimmed at 3000 ft and 220 kt in moderate turbulence, flights of the same T s at its
-    own rate (120 Hz), one process per core, in flight-seconds per second.
+    own rate (120 Hz), one process per core, in flight-seconds per second; flown just before each size of the
+    closed loop, in every round (``--rounds``), and the ratio the median of the rounds' ratios.
 ``hand_numpy``
     The same closed loop as one hand-vectorised numpy loop (:class:`fes.bench_peers.HandLoop`, every block on
     its numpy path), the same runs split the same way; its final states are checked against the engine's
@@ -502,28 +503,29 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
     workers = workers or os.cpu_count() or 1
     say = progress or (lambda msg: None)
     report = {"benchmark": "fes bench", "scenario": SCENARIO, "environment": environment(), "measurements": []}
-    # Rounds of JSBSim then FES at every size, so that a drift of the machine's speed falls on both alike; the
-    # figures are the medians over rounds, the ratio the median of each round's ratio.
-    peers, flights = [], {n: [] for n in runs}
+    # Rounds of JSBSim then FES, at every size a JSBSim of its own just before, so that a drift of the
+    # machine's speed (by half within a minute, at times) falls on both alike; the figures are the medians over
+    # rounds, the ratio the median of each round's ratio.
+    peers, flights = {n: [] for n in runs}, {n: [] for n in runs}
     for r in range(rounds):
         tag = f" (round {r + 1} of {rounds})" if rounds > 1 else ""
-        if "jsbsim" not in skip:
-            say(f"JSBSim A320{tag} ...")
-            try:
-                peers.append(jsbsim(duration, workers, repeats=3 if rounds == 1 else 1))
-            except Exception as exc:  # JSBSim is in the bench extra
-                peers.append({"error": f"{type(exc).__name__}: {exc}"})
         for n in runs:
+            if "jsbsim" not in skip:
+                say(f"JSBSim A320{tag} ...")
+                try:
+                    peers[n].append(jsbsim(duration, workers, repeats=3 if rounds == 1 else 1))
+                except Exception as exc:  # JSBSim is in the bench extra
+                    peers[n].append({"error": f"{type(exc).__name__}: {exc}"})
             say(f"closed loop, {n} runs x {duration:g} s{tag} ...")
             flights[n].append(closed_loop(n, duration, workers))
-    js = _median_round(peers) if peers else None
     for n in runs:
+        js = _median_round(peers[n]) if peers[n] else None
         fes = _median_round(flights[n])
         m = {"measurement": "closed_loop", "flight_seconds_per_second": fes["flight_seconds_per_second"],
              "fes": fes, "peer": js, "targets": {"min": 10.0, "goal": 30.0}}  # fmt: skip
         if js and "flight_seconds_per_second" in js:
             ratios = [f["flight_seconds_per_second"] / p["flight_seconds_per_second"]
-                      for f, p in zip(flights[n], peers)]
+                      for f, p in zip(flights[n], peers[n])]
             m["ratio"] = float(np.median(ratios))
             if rounds > 1:
                 m["round_ratios"] = ratios
