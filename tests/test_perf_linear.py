@@ -136,16 +136,17 @@ def test_outputs_nobody_reads_are_not_computed_but_logged_ones_are(mode):
     np.testing.assert_allclose(np.array(seen), np.array(want), rtol=1e-12, atol=1e-15)
 
 
-def _fed(n, feedback=False, unstable=None):
-    """A 2-state plant fed by a doublet through a mux and a matrix gain (linear blocks without states between a
+def _fed(n, feedback=False, unstable=None, states=2):
+    """A plant of ``states`` states fed by a doublet through a mux and a matrix gain (linear blocks without states between a
     held source and the plant); with ``feedback``, the gain's input instead comes from the plant's output
     through a held rate limiter (the gain is then downstream of the plant); run ``unstable`` with a pole at
     +900 rad/s."""
     rng = np.random.default_rng(7)
     h = 0.01
-    A = -np.eye(2)[None] * rng.uniform(0.5, 2.0, (n, 1, 1)) + 0.2 * rng.standard_normal((n, 2, 2))
-    if unstable is not None:
-        A[unstable] = np.diag([900.0, -1.0])  # RK4 multiplies it by 445 a step: inf some 1.2 s after the input
+    ns = states
+    A = -np.eye(ns)[None] * rng.uniform(0.5, 2.0, (n, 1, 1)) + 0.2 * rng.standard_normal((n, ns, ns))
+    if unstable is not None:  # RK4 multiplies it by 445 a step: inf some 1.2 s after the input
+        A[unstable] = np.diag([900.0] + [-1.0] * (ns - 1))
 
     def mk(t, name, params):
         return make_block(t, name, params, n_runs=n, base_step=h, use_catalogue=False)
@@ -154,8 +155,8 @@ def _fed(n, feedback=False, unstable=None):
     g.add(mk("source.doublet", "cmd", {"amplitude": 1.0, "start_time": 0.3, "width": 0.5, "bias": 0.0}))
     g.add(mk("math.mux", "one", {"n": 1}))
     g.add(mk("math.matrix_gain", "panels", {"K": np.array([[1.0], [-0.5]])}))
-    g.add(mk("dynamics.state_space", "plant", {"A": PerRun(A), "B": PerRun(rng.standard_normal((n, 2, 2))),
-                                                "C": PerRun(rng.standard_normal((n, 3, 2))),
+    g.add(mk("dynamics.state_space", "plant", {"A": PerRun(A), "B": PerRun(rng.standard_normal((n, ns, 2))),
+                                                "C": PerRun(rng.standard_normal((n, 3, ns))),
                                                 "D": PerRun(0.1 * rng.standard_normal((n, 3, 2)) * (not feedback)),
                                                 "x0": 0.0}))  # (no feedthrough in the loop)
     g.connect("one.y", "panels.u")
@@ -204,14 +205,14 @@ class _Watch:
         pass
 
 
-@pytest.mark.parametrize("n_runs, duration, decimation", [(6, 2.0, 1), (131, 1.37, 3)])
+@pytest.mark.parametrize("n_runs, duration, decimation, states", [(6, 2.0, 1, 2), (131, 1.37, 3, 6)])
 def test_a_subsystem_nobody_reads_is_advanced_many_steps_a_call_to_the_same_bits(mode, n_runs, duration,
-                                                                                    decimation):
+                                                                                    decimation, states):
     """Read by no block (only logged), the subsystem is advanced many steps a call: its logs (several ports,
     decimated) and final states are those of the step-by-step path, bit for bit, for runs that do not fill
-    the last tile and a number of steps that does not fill the last chunk."""
+    the last tile, a number of steps that does not fill the last chunk, and plants of two and of six states."""
     mode("numba")
-    eng = Engine(_fed(n_runs))
+    eng = Engine(_fed(n_runs, states=states))
     assert eng._ahead([]) is not None
     log = ["plant.y", "panels.y", "cmd.y"]
     got = eng.run(duration, log=log, decimation=decimation)
