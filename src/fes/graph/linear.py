@@ -280,12 +280,17 @@ class LinearSubsystem:
         kept, self._w_kept = self._w_kept, None
         if kept is not None and all(a is b for a, b in zip(arrays, kept[0])):
             return kept[1]
-        n = self.members[0].n_runs
-        w = np.empty((self.n_w, n))
-        for (mi, p, o, size), a in zip(self._gather, arrays):
-            w[o:o + size] = np.asarray(a, dtype=float).reshape(n, size).T
+        w = self._gather_into(arrays, np.empty((self.n_w, self.members[0].n_runs)))
         if keep:
             self._w_kept = (arrays, w)
+        return w
+
+    def _gather_into(self, arrays, w: np.ndarray) -> np.ndarray:
+        """The input ports' ``arrays`` (as :attr:`_gather` lists them) run-last into the first n_runs columns
+        of ``w`` (n_w, >= n_runs); returns ``w``."""
+        n = self.members[0].n_runs
+        for (_, _, o, size), a in zip(self._gather, arrays):
+            w[o:o + size, :n] = np.asarray(a, dtype=float).reshape(n, size).T
         return w
 
     def _apply(self, terms, x, u, rows: int, x_next):
@@ -346,6 +351,9 @@ class Steps:
     outputs, writing those logged into its log, and its states over them."""
 
     def __init__(self, sub: LinearSubsystem, xs: np.ndarray, width: int):
+        from ..kernels.linear import affine_steps
+
+        self._affine_steps = affine_steps
         n = xs.shape[1]
         self.sub, self.xs = sub, xs
         # a chunk's inputs: at most some 2 MB of them, the tiles' padding zero
@@ -360,9 +368,7 @@ class Steps:
         """The inputs of the next major step (``u`` per member, as :meth:`LinearSubsystem.output` takes them),
         and its row of the log (-1: not logged)."""
         s = self.taken
-        n = self.xs.shape[1]
-        for mi, p, o, size in self.sub._gather:
-            self.W[s, o:o + size, :n] = np.asarray(u[mi][p], dtype=float).reshape(n, size).T
+        self.sub._gather_into([u[mi][p] for mi, p, _, _ in self.sub._gather], self.W[s])
         self.log_rows[s] = log_row
         self.taken = s + 1
 
@@ -373,13 +379,11 @@ class Steps:
     def advance(self, Y: np.ndarray, last: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """The outputs and states of the steps taken (the state after the last of them too, unless ``last``);
         returns the runs whose states stopped being finite and the step after which, as (runs, steps)."""
-        from ..kernels.linear import affine_steps
-
         m = self.taken
         if m:
             step, out = self.sub._tiled
             self.bad[:] = -1
-            affine_steps(self.xs, self.W, m, not last, *step, *out, Y, self.log_rows, self.bad)
+            self._affine_steps(self.xs, self.W, m, not last, *step, *out, Y, self.log_rows, self.bad)
         runs = np.flatnonzero(self.bad >= 0)
         steps = self.first_step + self.bad[runs]
         self.first_step += m
