@@ -139,7 +139,12 @@ def sample_time(block: Block, name: str = "sample_time") -> float:
 
 def reached(t: float, t_switch: np.ndarray, h: float) -> np.ndarray:
     """``t >= t_switch`` per run, with a tolerance of a billionth of a base step for ``t = k h`` rounding."""
-    return t >= t_switch - TIME_TOLERANCE * h
+    return t >= switch_threshold(t_switch, h)
+
+
+def switch_threshold(t_switch, h: float):
+    """The time from which :func:`reached` holds for the switching time ``t_switch`` (s; base step ``h``)."""
+    return t_switch - TIME_TOLERANCE * h
 
 
 def matvec_layout(M: np.ndarray) -> np.ndarray:

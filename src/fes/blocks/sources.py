@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..graph.block import Block, BlockContext, Params, register_block
-from ._base import TIME_TOLERANCE, GenericBlock, ParameterError, compact, real, reached, scalar, text
+from ._base import GenericBlock, ParameterError, compact, real, reached, scalar, switch_threshold, text
 
 
 def _per_run(y: np.ndarray, n: int) -> np.ndarray:
@@ -28,7 +28,7 @@ def _shared_phases(h: float, switches, params) -> tuple[float, ...] | None:
     outputs one of a few arrays, computed once (a signal array is never written into)."""
     if any(v.shape[0] != 1 for v in params):
         return None
-    return tuple(float(t[0] - TIME_TOLERANCE * h) for t in switches)
+    return tuple(float(switch_threshold(t[0], h)) for t in switches)
 
 
 def _phase(t: float, thresholds: tuple[float, ...]) -> int:
