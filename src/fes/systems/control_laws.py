@@ -384,10 +384,11 @@ class ControlLaws(Block):
                                          "throttle_integrator", "speed_estimate")}  # fmt: skip
         new["cmd"] = np.empty((n, 8))
         par, trim, bp, gains = self._kernel
-        self._law_update(inputs, par, trim, bp, gains, float(self.sample_time), self._speed_filter, z["bank_ref"],
-                   z["pitch_ref"], z["washout"], z["elevator_integrator"], z["throttle_integrator"],
-                   z["speed_estimate"], new["bank_ref"], new["pitch_ref"], new["speed_ref"], new["washout"],
-                   new["elevator_integrator"], new["throttle_integrator"], new["speed_estimate"], new["cmd"])
+        self._law_update(inputs, par, trim, bp, gains, float(self.sample_time), self._speed_filter,
+                         z["bank_ref"], z["pitch_ref"], z["washout"], z["elevator_integrator"],
+                         z["throttle_integrator"], z["speed_estimate"], new["bank_ref"], new["pitch_ref"],
+                         new["speed_ref"], new["washout"], new["elevator_integrator"], new["throttle_integrator"],
+                         new["speed_estimate"], new["cmd"])
         return new
 
     def update(self, t, x, z, u):
