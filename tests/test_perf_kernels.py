@@ -125,8 +125,11 @@ def test_rcam_constant_density_matches_numpy():
     np.testing.assert_array_equal(aux[:, 3], 1.225)
     assert np.isnan(aux[:, 10]).all()  # no ISA pressure with the constant density
     kernel = kr.RcamKernel(c, 8)
-    kernel.outputs(0.0, x, _ports(u, z, z, z))
+    got = kernel.outputs(0.0, x, _ports(u, z, z, z))
     np.testing.assert_array_equal(kernel._work[kr._W_K1:kr._W_K1 + 14, :8].T, xdot)
+    want = rcam.outputs(x, u, c)
+    for name in ("cas", "mach"):  # the ISA's pressure, not the base values' NaN
+        assert np.isfinite(got[name]).all() and _rel(got[name], want[name]) < 1e-12
 
 
 def _stage_at(kernel, n, xs):
@@ -227,6 +230,7 @@ def test_rcam_block_computes_only_the_outputs_read(db, mode):
     res = eng.run(0.5, log=["rcam.cas"])
     selected = {name for j, name in kernel._names}
     assert "cas" in selected and "track" not in selected and "gamma" not in selected
+    assert kernel._speeds and not kernel._path  # the flight path's loop is skipped, not only its rows
     seen = []
     res_all = Engine(asm.graph).run(0.5, log=["rcam.cas"], observers=[lambda k, t, s: seen.append(s["rcam.track"])])
     assert {name for j, name in kernel._names} == set(kr_names())

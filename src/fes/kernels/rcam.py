@@ -342,11 +342,14 @@ AIR_DATA_ROWS = ("alpha", "beta", "tas", "cas", "mach", "nx", "ny", "nz", "gamma
 
 
 @jit
-def outputs(n, out, work):
+def outputs(n, out, work, speeds, path):
     """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state that :func:`prepare` has evaluated
-    into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`. Every
-    row, in loops that vectorise (:mod:`.elementary`'s functions); a run whose flight path angle or track
-    is outside their domain (no ground speed) takes the library's atan2."""
+    into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`; the
+    calibrated airspeed and Mach number only where ``speeds``, the flight path angle, track and ground speed
+    only where ``path`` (their rows are left as they were otherwise: some 20 ns a run each, for ports that
+    nobody reads). Each group in a loop that vectorises (:mod:`.elementary`'s functions); a run outside
+    their domain takes its own loop after it: the ISA's pressure where the density is constant (NaN in the
+    base values), the library's atan2 where the flight path or track have no ground speed."""
     X0, S = work[_W_X0:_W_X0 + 14], work[_W_S:_W_S + N_STAGE]
     B, K1 = work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
     for j in range(14):
@@ -355,22 +358,39 @@ def outputs(n, out, work):
             oj[i] = xj[i]
     h_, tas_, bp_ = X0[11], S[S_TAS], B[B_P]
     alpha_, beta_, nx_, ny_, nz_ = S[S_ALPHA], S[S_BETA], S[S_NX], S[S_NY], S[S_NZ]
-    vn_, ve_, vd_ = K1[9], K1[10], K1[11]
     o_alpha, o_beta, o_tas, o_cas, o_mach, o_nx, o_ny, o_nz = (out[14], out[15], out[16], out[17], out[18],
                                                                out[19], out[20], out[21])  # fmt: skip
-    o_gamma, o_track, o_gs = out[22], out[23], out[24]
-    ok_ = S[_S_SPARE]
     for i in range(n):
-        h, tas = h_[i], tas_[i]
-        o_alpha[i], o_beta[i], o_tas[i] = alpha_[i], beta_[i], tas
-        a = math.sqrt(_GAMMA * _R_AIR * _temperature(h))
-        m = tas / a
-        bp = bp_[i]
-        pressure = _pressure(h) if bp != bp else bp  # NaN: constant density (the CAS is the ISA's)
-        qc = pressure * _el.expm1(_K_QC * _el.log1p(_HALF_GM1 * (m * m)))
-        o_cas[i] = _A0 * math.sqrt(_TWO_GM1 * _el.expm1(_K_CAS * _el.log1p(qc / _P0)))
-        o_mach[i] = tas / a
+        o_alpha[i], o_beta[i], o_tas[i] = alpha_[i], beta_[i], tas_[i]
         o_nx[i], o_ny[i], o_nz[i] = nx_[i], ny_[i], -nz_[i]
+    if speeds:
+        for i in range(n):
+            o_cas[i], o_mach[i] = _speeds(h_[i], tas_[i], bp_[i])
+        for i in range(n):
+            bp = bp_[i]
+            if bp != bp:  # NaN: constant density (the CAS is the ISA's)
+                o_cas[i], o_mach[i] = _speeds(h_[i], tas_[i], _pressure(h_[i]))
+    if path:
+        _path(n, out, K1, S[_S_SPARE])
+
+
+@jit(inline=True)
+def _speeds(h, tas, pressure):
+    """The calibrated airspeed (m/s) and Mach number at altitude ``h`` (m), true airspeed ``tas`` (m/s) and
+    static pressure (Pa)."""
+    a = math.sqrt(_GAMMA * _R_AIR * _temperature(h))
+    m = tas / a
+    qc = pressure * _el.expm1(_K_QC * _el.log1p(_HALF_GM1 * (m * m)))
+    return _A0 * math.sqrt(_TWO_GM1 * _el.expm1(_K_CAS * _el.log1p(qc / _P0))), m
+
+
+@jit
+def _path(n, out, K1, ok_):
+    """The flight path angle, track and ground speed rows of :func:`outputs` from the earth-axes velocity in
+    ``K1`` (the position's derivative); ``ok_`` a scratch row."""
+    vn_, ve_, vd_ = K1[9], K1[10], K1[11]
+    o_gamma, o_track, o_gs = out[22], out[23], out[24]
+    for i in range(n):
         vn, ve, vd = vn_[i], ve_[i], -vd_[i]
         horizontal = math.sqrt(vn * vn + ve * ve)
         o_gamma[i] = _el.atan2_fast(-vd, horizontal)
@@ -658,6 +678,9 @@ class RcamKernel:
         functions the calibrated airspeed and the flight path cost some ns a run)."""
         names = _STATE_PORTS + AIR_DATA_ROWS
         self._names = [(j, name) for j, name in enumerate(names) if ports is None or name in ports]
+        given = {name for _, name in self._names}
+        self._speeds = bool(given & {"cas", "mach"})
+        self._path = bool(given & {"gamma", "track", "ground_speed"})
 
     def _winds(self, u):
         winds = []
@@ -694,7 +717,7 @@ class RcamKernel:
         # rows of row_length: the kernel writes a run's 25 outputs down a column, and rows a multiple of 4 KiB
         # apart (512 or 2,048 runs) would share cache sets (the outputs took 90 ns a run instead of 40)
         out = np.empty((25, self._work.shape[1]))
-        outputs(self.n, out, self._work)
+        outputs(self.n, out, self._work, self._speeds, self._path)
         # the step's time, inputs and state, for the RK4 step's call (kept alive: no other array can take
         # their place at the same address meanwhile)
         self._memo = (t, x, tuple(u.values()))
