@@ -122,10 +122,16 @@ def _temperature(h):
 
 
 @jit(inline=True)
+def _tropo_pressure(h):
+    """The troposphere's power law of :func:`_pressure` alone (Pa), right below the tropopause."""
+    return _P0 * _el.exp(_EXPONENT * _el.log((_T0 + _LAPSE * min(h, _H_TROP)) * _INV_T0))
+
+
+@jit(inline=True)
 def _pressure(h):
     """The ISA's static pressure (Pa) at ``h`` (m): the troposphere's power law as ``exp(E log(T / T0))`` and
     the stratosphere's exponential by :mod:`.elementary` (a select between them, so that loops vectorise)."""
-    tropo = _P0 * _el.exp(_EXPONENT * _el.log((_T0 + _LAPSE * min(h, _H_TROP)) * _INV_T0))
+    tropo = _tropo_pressure(h)
     strato = _P_TROP * _el.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
     return tropo if h < _H_TROP else strato
 
@@ -576,11 +582,15 @@ def _base(n, X0, W, KT, B, ok_):
         o_ua[i], o_wa[i] = ua, wa
         o_sb[i], o_cb[i], o_beta[i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), _el.asin_small(s_beta)
         h = h_[i]
-        o_p[i] = math.nan if const_[i] != 0.0 else _pressure(h)
+        o_p[i] = math.nan if const_[i] != 0.0 else _tropo_pressure(h)
         o_t[i] = _temperature(h)
         ok = (_el.sin_cos_ok(phi) & _el.sin_cos_ok(th) & _el.sin_cos_ok(psi) & _el.atan2_ok(wa, ua)
               & _el.asin_ok(s_beta))
         ok_[i] = 1.0 if ok else 0.0
+    for i in range(n):  # above the tropopause, the stratosphere's law: a loop of its own, which the one above
+        # would otherwise compute for every run (a select evaluates both sides)
+        if h_[i] >= _H_TROP and const_[i] == 0.0:
+            o_p[i] = _pressure(h_[i])
 
 
 @jit(inline=True)
