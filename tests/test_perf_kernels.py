@@ -75,6 +75,7 @@ def test_rcam_kernel_matches_numpy(per_run):
     wind, gust, rates = rng.normal(0, 5, (n, 3)), rng.normal(0, 3, (n, 3)), rng.normal(0, 0.02, (n, 3))
     x[1, 8] += 3.0e5  # a heading beyond the fast sin and cos's domain (fes.kernels.elementary): the library's
     x[2, 1] = 2.0 * x[2, 0]  # a sideslip of some 60 degrees, beyond the fast asin's
+    x[3:6, 11] = (10_990.0, 11_000.0, 12_500.0)  # at and above the tropopause: the stratosphere's pressure
     ev = rcam.evaluate(x, u, c, wind, gust, rates)
     K = kr.pack(c, n)
     assert K.shape[0] == (n if per_run else 1)
