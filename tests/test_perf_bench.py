@@ -73,14 +73,31 @@ def test_bench_sensor_rate_variant_and_pseudolinear():
     over = bench.sensor_overrides(db, bench.SCENARIO, 0.02)
     assert len(over) == 25 and set(over.values()) == {0.02} and all(k.startswith("sen_") for k in over)
     r = _fes("bench", "--runs", "4", "--duration", "0.2", "--skip", "jsbsim", "hand_numpy", "pseudolinear", "memory",
-             "machine", "--sensor-rate", "50", "--json")
+             "machine", "--sensor-rate", "50", "--unlogged", "--json")
     assert r.returncode == 0, r.stderr
-    loop, variant = json.loads(r.stdout)["measurements"]
+    loop, bare, variant = json.loads(r.stdout)["measurements"]
     assert variant["measurement"] == "closed_loop_sensor_rate" and variant["fes"]["sensor_sample_time_s"] == 0.02
     assert variant["fes"]["all_finite"] and loop["fes"]["sensor_sample_time_s"] is None
+    assert bare["measurement"] == "closed_loop_unlogged" and not bare["fes"]["logged"] and loop["fes"]["logged"]
+    assert bare["fes"]["all_finite"] and bare["logging_share"] == pytest.approx(
+        1 - loop["flight_seconds_per_second"] / bare["flight_seconds_per_second"])
     pl = bench.pseudolinear(n_plants=3, duration=0.1, control_plants=2)
     assert pl["plants"] == 3 and pl["states"] == 14 and pl["fes"]["all_finite"]
     assert pl["speedup"] == pytest.approx(pl["python_control"]["per_plant_step_s"] / pl["fes"]["per_plant_step_s"])
+
+
+def test_unlogged_figures_pair_each_round():
+    """The unlogged flights against the same rounds' JSBSim flights and logged flights: medians of the pairs."""
+    from fes.bench import _unlogged
+
+    logged = [{"flight_seconds_per_second": r} for r in (90.0, 60.0, 80.0)]
+    bare = [{"flight_seconds_per_second": r} for r in (100.0, 80.0, 100.0)]
+    peers = [{"flight_seconds_per_second": r} for r in (10.0, 5.0, 8.0)]
+    m = _unlogged(logged, bare, peers)
+    assert m["flight_seconds_per_second"] == 100.0  # the lower of the middle two
+    assert m["round_ratios"] == pytest.approx([10.0, 16.0, 12.5]) and m["ratio"] == pytest.approx(12.5)
+    assert m["round_logging_shares"] == pytest.approx([0.1, 0.25, 0.2]) and m["logging_share"] == pytest.approx(0.2)
+    assert "ratio" not in _unlogged(logged, bare, [{"error": "no jsbsim"}] * 3)
 
 
 def test_plant_grid_agrees_with_python_control():

@@ -9,7 +9,11 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     processes simulating at once. ``flight_seconds_per_second`` = runs x T / wall time of the simulation
     (from the moment every process has assembled its runs; setup is reported apart). With
     ``--sensor-rate 50`` the sensors sample at the control laws' 50 Hz instead of the database's 100 Hz (a
-    variant of the data, reported as such).
+    variant of the data, reported as such). The runs record the scenario's logged signals (54, float32 at
+    50 Hz), as a campaign does.
+``closed_loop_unlogged`` (with ``--unlogged``)
+    The same flight recording nothing, flown right after each logged one: like for like with JSBSim's
+    flights, which record nothing either, and the share of the logged flight's wall time its recording took.
 ``jsbsim``
     JSBSim's A320 (C++), trimmed at 3000 ft and 220 kt in moderate turbulence, flights of the same T s at its
     own rate (120 Hz), one process per core, in flight-seconds per second; flown just before each size of the
@@ -77,6 +81,8 @@ def register(sub) -> None:
                                                              "machine"], help="measurements to leave out")
     p.add_argument("--sensor-rate", type=float, default=None, metavar="HZ",
                    help="also fly the closed loop with every sensor sampled at HZ (a variant of the data, e.g. 50)")
+    p.add_argument("--unlogged", action="store_true",
+                   help="also fly each closed loop recording nothing (like JSBSim's flights), right after it")
     p.add_argument("--rounds", type=int, default=1,
                    help="fly JSBSim and the closed loop in turn this many times; medians (default 1)")
     p.add_argument("--json", action="store_true", help="print the JSON only")
@@ -224,7 +230,7 @@ def closed_loop(n_runs: int, duration: float, workers: int, kind: str = "engine"
         "wall_s": wall, "setup_s": max(r["setup_s"] for r in res),
         "per_run_step_s": wall * len(parts) / (n_runs * duration / BASE_STEP),
         "peak_rss_mb_per_worker": max(r["peak_rss_mb"] for r in res),
-        "all_finite": all(r["finite"] for r in res),
+        "all_finite": all(r["finite"] for r in res), "logged": bool(log),
     }  # fmt: skip
 
 
@@ -496,17 +502,35 @@ def _median_round(results: list[dict]) -> dict:
     return mid
 
 
+def _unlogged(logged: list[dict], bare: list[dict], peers: list[dict]) -> dict:
+    """The ``closed_loop_unlogged`` measurement from the rounds' flights recording nothing (``bare``), each flown
+    right after the logged one of its round and paired with the same JSBSim flight."""
+    fes = _median_round(bare)
+    shares = [1.0 - a["flight_seconds_per_second"] / b["flight_seconds_per_second"] for a, b in zip(logged, bare)]
+    m = {"measurement": "closed_loop_unlogged", "flight_seconds_per_second": fes["flight_seconds_per_second"],
+         "fes": fes, "logging_share": float(np.median(shares)),
+         "note": "the closed loop recording nothing, like JSBSim's flights; closed_loop records the scenario's "
+                 "logged signals, as a campaign does"}  # fmt: skip
+    if peers and all("flight_seconds_per_second" in p for p in peers):
+        ratios = [f["flight_seconds_per_second"] / p["flight_seconds_per_second"] for f, p in zip(bare, peers)]
+        m["ratio"] = float(np.median(ratios))
+        if len(ratios) > 1:
+            m["round_ratios"], m["round_logging_shares"] = ratios, shares
+    return m
+
+
 def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_runs=(64, 256, 1024), skip=(),
-        progress=None, sensor_rate: float | None = None, rounds: int = 1) -> dict:
+        progress=None, sensor_rate: float | None = None, rounds: int = 1, unlogged: bool = False) -> dict:
     """Every measurement; the JSON object ``fes bench --json`` prints. The closed loop and JSBSim are flown in
-    ``rounds`` alternating rounds (medians)."""
+    ``rounds`` alternating rounds (medians); with ``unlogged``, each closed-loop flight once more recording
+    nothing, right after it."""
     workers = workers or os.cpu_count() or 1
     say = progress or (lambda msg: None)
     report = {"benchmark": "fes bench", "scenario": SCENARIO, "environment": environment(), "measurements": []}
     # Rounds of JSBSim then FES, at every size a JSBSim of its own just before, so that a drift of the
     # machine's speed (by half within a minute, at times) falls on both alike; the figures are the medians over
     # rounds, the ratio the median of each round's ratio.
-    peers, flights = {n: [] for n in runs}, {n: [] for n in runs}
+    peers, flights, bare = {n: [] for n in runs}, {n: [] for n in runs}, {n: [] for n in runs}
     for r in range(rounds):
         tag = f" (round {r + 1} of {rounds})" if rounds > 1 else ""
         for n in runs:
@@ -518,6 +542,9 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
                     peers[n].append({"error": f"{type(exc).__name__}: {exc}"})
             say(f"closed loop, {n} runs x {duration:g} s{tag} ...")
             flights[n].append(closed_loop(n, duration, workers))
+            if unlogged:
+                say(f"closed loop, {n} runs x {duration:g} s, nothing logged{tag} ...")
+                bare[n].append(closed_loop(n, duration, workers, log=False))
     for n in runs:
         js = _median_round(peers[n]) if peers[n] else None
         fes = _median_round(flights[n])
@@ -531,6 +558,8 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
                 m["round_ratios"] = ratios
             m["targets"]["met"] = m["ratio"] >= 10.0
         report["measurements"].append(m)
+        if unlogged:
+            report["measurements"].append(_unlogged(flights[n], bare[n], peers[n]))
         if sensor_rate:
             say(f"closed loop, {n} runs x {duration:g} s, sensors at {sensor_rate:g} Hz ...")
             var = closed_loop(n, duration, workers, sensor_sample_time=1.0 / sensor_rate)
@@ -588,7 +617,7 @@ def _main(args) -> int:
         raise UsageError(f"--rounds must be >= 1, not {args.rounds}")
     say = None if args.json else (lambda msg: print(msg, file=sys.stderr, flush=True))
     report = run(args.runs, args.duration, args.workers, args.hand_duration, args.memory_runs, args.skip, say,
-                 args.sensor_rate, args.rounds)
+                 args.sensor_rate, args.rounds, args.unlogged)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -598,6 +627,10 @@ def _main(args) -> int:
             ratio = f"{m['ratio']:.1f}x JSBSim" if "ratio" in m else "JSBSim: " + str((m["peer"] or {}).get("error"))
             print(f"closed loop  {m['fes']['n_runs']:5d} runs: {m['flight_seconds_per_second']:10,.0f} flight-s/s  "
                   f"({ratio}, {m['peer'].get('flight_seconds_per_second', float('nan')):,.0f})")
+        elif kind == "closed_loop_unlogged":
+            ratio = f"{m['ratio']:.1f}x JSBSim, " if "ratio" in m else ""
+            print(f"  nothing logged: {m['flight_seconds_per_second']:10,.0f} flight-s/s  ({ratio}logging took "
+                  f"{100 * m['logging_share']:.0f} % of the logged flight)")
         elif kind == "closed_loop_sensor_rate":
             ratio = f"{m['ratio']:.1f}x JSBSim" if "ratio" in m else ""
             print(f"  sensors at {m['sensor_rate_hz']:g} Hz: {m['flight_seconds_per_second']:10,.0f} flight-s/s  ({ratio})")
