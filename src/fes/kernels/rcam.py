@@ -123,7 +123,8 @@ def _temperature(h):
 
 @jit(inline=True)
 def _tropo_pressure(h):
-    """The troposphere's power law of :func:`_pressure` alone (Pa), right below the tropopause."""
+    """The troposphere's power law of :func:`_pressure` alone (Pa): the ISA's pressure below the tropopause
+    (at the tropopause's altitude above it)."""
     return _P0 * _el.exp(_EXPONENT * _el.log((_T0 + _LAPSE * min(h, _H_TROP)) * _INV_T0))
 
 
@@ -684,8 +685,9 @@ class RcamKernel:
 
     def select(self, ports) -> None:
         """Give only the output ports in ``ports`` (names of :data:`_STATE_PORTS` and :data:`AIR_DATA_ROWS`;
-        others are ignored), or all of them for None (the kernel computes every row: with the vectorised
-        functions the calibrated airspeed and the flight path cost some ns a run)."""
+        others are ignored), or all of them for None. The kernel computes the Mach number and calibrated
+        airspeed only where one of them is given, and the flight path angle, track and ground speed likewise
+        (some 20 ns a run each); the other rows always (a few ns)."""
         names = _STATE_PORTS + AIR_DATA_ROWS
         self._names = [(j, name) for j, name in enumerate(names) if ports is None or name in ports]
         given = {name for _, name in self._names}
