@@ -381,13 +381,27 @@ def outputs(n, out, work, speeds, path):
         _path(n, out, K1, S[_S_SPARE])
 
 
+# the impact pressure's power law, (1 + y)^(gamma / (gamma - 1)) - 1, is (1 + y)^3.5 - 1 for air's gamma of 1.4
+assert abs(_K_QC - 3.5) < 1e-12
+
+
+@jit(inline=True)
+def _power_3_5_m1(y):
+    """``(1 + y)^3.5 - 1`` without cancellation at small ``y`` (low Mach numbers), by products and a square
+    root instead of ``expm1(3.5 log1p(y))`` (some 10 ns a run less; the two agree to a few ulp):
+    ``(1 + y)^3 (1 + z) - 1`` with ``z = sqrt(1 + y) - 1 = y / (sqrt(1 + y) + 1)``."""
+    c = 1.0 + y
+    z = y / (math.sqrt(c) + 1.0)
+    return y * (3.0 + y * (3.0 + y)) + z * (c * c * c)
+
+
 @jit(inline=True)
 def _speeds(h, tas, pressure):
     """The calibrated airspeed (m/s) and Mach number at altitude ``h`` (m), true airspeed ``tas`` (m/s) and
     static pressure (Pa)."""
     a = math.sqrt(_GAMMA * _R_AIR * _temperature(h))
     m = tas / a
-    qc = pressure * _el.expm1(_K_QC * _el.log1p(_HALF_GM1 * (m * m)))
+    qc = pressure * _power_3_5_m1(_HALF_GM1 * (m * m))
     return _A0 * math.sqrt(_TWO_GM1 * _el.expm1(_K_CAS * _el.log1p(qc / _P0))), m
 
 
