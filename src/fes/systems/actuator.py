@@ -389,9 +389,9 @@ class _ServoBank(MemberBank):
         """(current, sensed, rod_next, rate_next) (M, n) of step ``k``; the command goes into ``ring``."""
         shape = rod.shape
         current, sensed, rod_next, rate_next = (np.empty(shape) for _ in range(4))
-        self._servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on, *self.params,
-                    self.whole, self.frac, self.interp, self.length, self.h,
-                    current, sensed, rod_next, rate_next)  # fmt: skip
+        self._servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on,
+                          *self.params, self.whole, self.frac, self.interp, self.length, self.h,
+                          current, sensed, rod_next, rate_next)  # fmt: skip
         return current, sensed, rod_next, rate_next
 
 

@@ -177,7 +177,7 @@ class Pilot(Block):
             out = np.empty((4, self.n_runs))
             shapes, rows, mpar = self._kernel
             self._pilot_output(float(t), float(self.sample_time), TIME_TOLERANCE, shapes, rows, mpar,
-                         np.ascontiguousarray(u["phi"], dtype=float), self.bank_gain, self.roll_rate, out)
+                               np.ascontiguousarray(u["phi"], dtype=float), self.bank_gain, self.roll_rate, out)
             return dict(zip(DEMANDS, out))
         n, h = self.n_runs, self.sample_time
         out = {k: np.zeros(n) for k in DEMANDS}

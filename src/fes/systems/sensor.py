@@ -549,8 +549,8 @@ class _SensorBank(MemberBank):
         filt_next = np.empty(value.shape) if self.filtering else filt
         buf_next = np.empty_like(buf) if self.delayed else buf
         self._sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
-                    self.filtering, self.whole, self.frac, self.interp, self.length, self.noise, white, self.noise_on,
-                    self.quantum, primed, filt, buf, y, filt_next, buf_next)
+                          self.filtering, self.whole, self.frac, self.interp, self.length, self.noise, white,
+                          self.noise_on, self.quantum, primed, filt, buf, y, filt_next, buf_next)
         return y, {"filter": filt_next, "buffer": buf_next}
 
 
