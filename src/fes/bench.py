@@ -502,6 +502,14 @@ def _median_round(results: list[dict]) -> dict:
     return mid
 
 
+def _paired_ratios(flights: list[dict], peers: list[dict]) -> list[float] | None:
+    """Each round's FES flight over that round's JSBSim flight; None where a JSBSim round has no rate (it
+    failed, or was skipped)."""
+    if not peers or not all("flight_seconds_per_second" in p for p in peers):
+        return None
+    return [f["flight_seconds_per_second"] / p["flight_seconds_per_second"] for f, p in zip(flights, peers)]
+
+
 def _unlogged(logged: list[dict], bare: list[dict], peers: list[dict]) -> dict:
     """The ``closed_loop_unlogged`` measurement from the rounds' flights recording nothing (``bare``), each flown
     right after the logged one of its round and paired with the same JSBSim flight."""
@@ -511,8 +519,8 @@ def _unlogged(logged: list[dict], bare: list[dict], peers: list[dict]) -> dict:
          "fes": fes, "logging_share": float(np.median(shares)),
          "note": "the closed loop recording nothing, like JSBSim's flights; closed_loop records the scenario's "
                  "logged signals, as a campaign does"}  # fmt: skip
-    if peers and all("flight_seconds_per_second" in p for p in peers):
-        ratios = [f["flight_seconds_per_second"] / p["flight_seconds_per_second"] for f, p in zip(bare, peers)]
+    ratios = _paired_ratios(bare, peers)
+    if ratios is not None:
         m["ratio"] = float(np.median(ratios))
         if len(ratios) > 1:
             m["round_ratios"], m["round_logging_shares"] = ratios, shares
@@ -550,9 +558,8 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
         fes = _median_round(flights[n])
         m = {"measurement": "closed_loop", "flight_seconds_per_second": fes["flight_seconds_per_second"],
              "fes": fes, "peer": js, "targets": {"min": 10.0, "goal": 30.0}}  # fmt: skip
-        if js and "flight_seconds_per_second" in js:
-            ratios = [f["flight_seconds_per_second"] / p["flight_seconds_per_second"]
-                      for f, p in zip(flights[n], peers[n])]
+        ratios = _paired_ratios(flights[n], peers[n])
+        if ratios is not None:
             m["ratio"] = float(np.median(ratios))
             if rounds > 1:
                 m["round_ratios"] = ratios
