@@ -480,16 +480,17 @@ class FusedBlocks:
 
     #: A group that names the ports here (the same for every member) is called by the engine with flat lists,
     #: which spares the dicts a call per member: :meth:`output_flat` and :meth:`update_flat` take the input
-    #: arrays member by member, ``input_ports`` in order within a member, and :meth:`output_flat` gives the
-    #: output arrays in the same way, ``output_ports`` in order. Empty: the dict-per-member methods above.
+    #: arrays (a sequence: the engine gives a tuple) member by member, ``input_ports`` in order within a
+    #: member, and :meth:`output_flat` gives the output arrays in the same way, ``output_ports`` in order.
+    #: Empty: the dict-per-member methods above.
     input_ports: tuple[str, ...] = ()
     output_ports: tuple[str, ...] = ()
 
-    def output_flat(self, t: float, z: State, u: list[np.ndarray]) -> list[np.ndarray]:
+    def output_flat(self, t: float, z: State, u: Sequence[np.ndarray]) -> list[np.ndarray]:
         """:meth:`output` with flat lists (see :attr:`input_ports`)."""
         raise NotImplementedError
 
-    def update_flat(self, t: float, z: State, u: list[np.ndarray]) -> State:
+    def update_flat(self, t: float, z: State, u: Sequence[np.ndarray]) -> State:
         """:meth:`update` with the inputs as a flat list (see :attr:`input_ports`)."""
         return z
 

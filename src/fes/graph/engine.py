@@ -36,6 +36,7 @@ plain numpy path (``FES_KERNELS=numpy``) they agree to 1e-9 relative, not bit fo
 from __future__ import annotations
 
 import math
+import operator
 import time as _time
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
@@ -114,6 +115,15 @@ without it every output is computed."""
 
 
 _total = np.add.reduce  # (the ufunc's method: no Python wrapper, as ndarray.sum has)
+
+
+def _reader(keys: tuple) -> Callable[[dict], tuple]:
+    """``sig -> tuple(sig[k] for k in keys)``, in C (:func:`operator.itemgetter`, which gives a bare value for
+    one key): some twice as fast as the comprehension, for the fused groups' 8 to 25 inputs and the log's 54."""
+    if len(keys) == 1:
+        get = operator.itemgetter(keys[0])
+        return lambda sig: (get(sig),)
+    return operator.itemgetter(*keys) if keys else (lambda sig: ())
 
 
 class Engine:
@@ -261,7 +271,7 @@ class Engine:
             fused = self._fused.get(name)
             flat = None if fused is None else self._flat_inputs(fused)
             if flat is not None:
-                updates.append((name, fused.update_flat, None, flat, self._period[name], 2))
+                updates.append((name, fused.update_flat, None, _reader(flat), self._period[name], 2))
             elif fused is not None:
                 inputs = tuple(self._inputs[b.name] for b in fused.members)
                 updates.append((name, fused.update, None, inputs, self._period[name], 1))
@@ -320,8 +330,8 @@ class Engine:
                 z_next = {}
                 for name, update, sl, inputs, period, fused in updates:
                     if k % period == 0:
-                        if fused == 2:  # a fused group called with flat lists
-                            z_next[name] = update(t, z[name], [sig[src] for src in inputs])
+                        if fused == 2:  # a fused group called with flat lists (``inputs`` their reader)
+                            z_next[name] = update(t, z[name], inputs(sig))
                         elif fused:
                             z_next[name] = update(t, z[name], [{p: sig[src] for p, src in i} for i in inputs])
                         else:
@@ -415,7 +425,7 @@ class Engine:
     def _plan(self, calls: tuple[Call, ...]) -> list[tuple]:
         """Per call: (name, output method, state slice, inputs, (signal key, port) pairs, period, held, kind),
         kind 0 for a block, 1 for a fused group, 2 for a linear subsystem, 3 for a fused group called with flat
-        lists (inputs the signal keys, outputs (signal key, index) pairs)."""
+        lists (inputs a reader of the signal keys, :func:`_reader`; outputs (signal key, index) pairs)."""
         blocks = self.graph.blocks
         plan = []
         for c in calls:
@@ -425,7 +435,7 @@ class Engine:
                 ports = group.output_ports
                 at = {b.name: i * len(ports) for i, b in enumerate(group.members)}
                 outs = tuple(((m, p), at[m] + ports.index(p)) for m, ps in c.members for p in ps)
-                plan.append((c.block, group.output_flat, None, flat, outs, self._period[c.block], True, 3))
+                plan.append((c.block, group.output_flat, None, _reader(flat), outs, self._period[c.block], True, 3))
                 continue
             if c.members:
                 linear = c.block in self.schedule.linear
@@ -445,8 +455,8 @@ class Engine:
         for name, output, sl, inputs, outs, period, held, fused in plan:
             if major is not None and held and major % period:
                 continue
-            if fused == 3:  # a fused group, flat lists in and out
-                res = output(t, z[name], [sig[src] for src in inputs])
+            if fused == 3:  # a fused group, flat lists in and out (``inputs`` their reader)
+                res = output(t, z[name], inputs(sig))
                 if check:
                     self._check_flat(name, res)
                 for key, i in outs:
@@ -633,6 +643,7 @@ class _Recorder:
 
         self.logs = _log_arrays({name: (n_runs, n_log, *shape) for name, shape in shapes.items()})
         self._keys = [split_signal(name) for name in shapes]
+        self._read = _reader(tuple(self._keys))
         b = min(self.BLOCK, max(n_log, 1))
         sizes = [n_runs * int(np.prod(shape, dtype=int)) for shape in shapes.values()]
         self._width = int(sum(sizes))
@@ -670,7 +681,7 @@ class _Recorder:
         if not self._keys:
             self._fill = i + 1
             return
-        values = [sig[key] for key in self._keys]
+        values = self._read(sig)
         if [v.shape for v in values] == self._shapes:  # a list compared in C: 40 % faster than a generator
             if self._any_flat:
                 values = [v.reshape(-1) if flat else v for v, flat in zip(values, self._flat)]
