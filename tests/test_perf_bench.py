@@ -24,6 +24,7 @@ def test_bench_json_small():
     fes = loop["fes"]
     assert fes["n_runs"] == 6 and fes["all_finite"]
     assert loop["flight_seconds_per_second"] == pytest.approx(6 * 0.3 / fes["wall_s"])
+    assert 0.0 <= fes["system_share"] < 1.0 and fes["minor_faults"] >= 0  # the system's part of the flight
     peer = loop["peer"]
     if "error" not in peer:  # JSBSim is in the bench extra
         assert loop["ratio"] == pytest.approx(loop["flight_seconds_per_second"] / peer["flight_seconds_per_second"])

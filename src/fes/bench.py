@@ -10,7 +10,9 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     (from the moment every process has assembled its runs; setup is reported apart). With
     ``--sensor-rate 50`` the sensors sample at the control laws' 50 Hz instead of the database's 100 Hz (a
     variant of the data, reported as such). The runs record the scenario's logged signals (54, float32 at
-    50 Hz), as a campaign does.
+    50 Hz), as a campaign does. ``system_share`` is the share of the flight the processes spent in the
+    operating system (on Linux, mostly the page faults of the logs' first touch) and ``minor_faults`` their
+    count.
 ``closed_loop_unlogged`` (with ``--unlogged``)
     The same flight recording nothing, flown right after each logged one: like for like with JSBSim's
     flights, which record nothing either, and the share of the logged flight's wall time its recording took.
@@ -125,6 +127,16 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _system_time() -> tuple[float, int]:
+    """This process's system CPU time (s) and minor page faults so far (0 where ``resource`` is missing)."""
+    try:
+        import resource
+    except ImportError:  # (Windows has none)
+        return 0.0, 0
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_stime, r.ru_minflt
+
+
 def _closed_loop_worker(kind, runs, duration, seed, log, sensor_time, barrier, queue):
     try:
         from . import kernels
@@ -145,6 +157,7 @@ def _closed_loop_worker(kind, runs, duration, seed, log, sensor_time, barrier, q
             setup = time.perf_counter() - t0
             if barrier is not None:
                 barrier.wait()
+            before = _system_time()
             res = engine.run(duration, log=names, decimation=asm.scenario.decimation)
             wall, state = res.wall_time, res.final_state
         else:
@@ -152,9 +165,12 @@ def _closed_loop_worker(kind, runs, duration, seed, log, sensor_time, barrier, q
             setup = time.perf_counter() - t0
             if barrier is not None:
                 barrier.wait()
+            before = _system_time()
             out = loop.run(duration)
             wall, state = out["wall_s"], out["state"]
+        after = _system_time()
         queue.put({"runs": len(runs), "wall_s": wall, "setup_s": setup, "peak_rss_mb": _peak_rss_mb(),
+                   "system_s": after[0] - before[0], "minor_faults": after[1] - before[1],
                    "finite": bool(np.isfinite(state).all())})
     except BaseException as exc:  # report, so the driver does not wait forever
         queue.put({"error": f"{type(exc).__name__}: {exc}"})
@@ -230,6 +246,9 @@ def closed_loop(n_runs: int, duration: float, workers: int, kind: str = "engine"
         "wall_s": wall, "setup_s": max(r["setup_s"] for r in res),
         "per_run_step_s": wall * len(parts) / (n_runs * duration / BASE_STEP),
         "peak_rss_mb_per_worker": max(r["peak_rss_mb"] for r in res),
+        # the operating system's share of the flight: mostly the first touch of the logs' pages (the README)
+        "system_share": float(np.mean([r["system_s"] / r["wall_s"] for r in res if r["wall_s"] > 0] or [0.0])),
+        "minor_faults": sum(r["minor_faults"] for r in res),
         "all_finite": all(r["finite"] for r in res), "logged": bool(log),
     }  # fmt: skip
 
@@ -633,7 +652,8 @@ def _main(args) -> int:
         if kind == "closed_loop":
             ratio = f"{m['ratio']:.1f}x JSBSim" if "ratio" in m else "JSBSim: " + str((m["peer"] or {}).get("error"))
             print(f"closed loop  {m['fes']['n_runs']:5d} runs: {m['flight_seconds_per_second']:10,.0f} flight-s/s  "
-                  f"({ratio}, {m['peer'].get('flight_seconds_per_second', float('nan')):,.0f})")
+                  f"({ratio}, {m['peer'].get('flight_seconds_per_second', float('nan')):,.0f}; "
+                  f"{100 * m['fes'].get('system_share', 0.0):.0f} % system time)")
         elif kind == "closed_loop_unlogged":
             ratio = f"{m['ratio']:.1f}x JSBSim, " if "ratio" in m else ""
             print(f"  nothing logged: {m['flight_seconds_per_second']:10,.0f} flight-s/s  ({ratio}logging took "
