@@ -229,12 +229,12 @@ def test_rcam_block_computes_only_the_outputs_read(db, mode):
     eng = Engine(asm.graph)
     kernel = asm.graph.blocks["rcam"]._kernel
     res = eng.run(0.5, log=["rcam.cas"])
-    selected = {name for j, name in kernel._names}
+    selected = kernel.given
     assert "cas" in selected and "track" not in selected and "gamma" not in selected
     assert kernel._speeds and not kernel._path  # the flight path's loop is skipped, not only its rows
     seen = []
     res_all = Engine(asm.graph).run(0.5, log=["rcam.cas"], observers=[lambda k, t, s: seen.append(s["rcam.track"])])
-    assert {name for j, name in kernel._names} == set(kr_names())
+    assert kernel.given == set(kr_names())
     np.testing.assert_array_equal(res.signals["rcam.cas"], res_all.signals["rcam.cas"])
     assert np.isfinite(seen[-1]).all()
 
@@ -243,7 +243,7 @@ def test_rcam_block_computes_only_the_outputs_read(db, mode):
 
     declared.signals = ("rcam.gamma",)
     Engine(asm.graph).run(0.1, observers=[declared])
-    assert {"gamma", "cas"} <= {name for j, name in kernel._names} and "track" not in {n for j, n in kernel._names}
+    assert {"gamma", "cas"} <= kernel.given and "track" not in kernel.given
 
 
 def kr_names():

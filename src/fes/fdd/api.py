@@ -360,6 +360,7 @@ class DesignFailure:
 
 
 _F8, _BOOL = np.dtype(np.float64), np.dtype(np.bool_)
+_STRIDE = (8,)  # a contiguous float64 column's strides
 
 #: failure kinds: the design raised, returned the wrong structure/shape/dtype, alarms not 0/1, NaN or Inf,
 #: did not answer in time or its worker process died
@@ -719,8 +720,9 @@ class DesignBlock(Block):
 def _plain_columns(columns, n: int) -> bool:
     """Whether every column is a writeable contiguous float64 array (n,): one type, which the compiled gathering
     takes (others, a broadcast or a view, go through numpy)."""
+    shape = (n,)
     for c in columns:
-        if type(c) is not np.ndarray or c.shape != (n,) or c.dtype is not _F8 or c.strides != (8,) \
+        if type(c) is not np.ndarray or c.shape != shape or c.dtype is not _F8 or c.strides != _STRIDE \
                 or not c.flags.writeable:
             return False
     return True

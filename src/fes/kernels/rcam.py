@@ -17,6 +17,7 @@ the run index last (:data:`N_WORK` rows, :func:`fes.kernels.row_length` columns)
 """
 from __future__ import annotations
 
+import itertools
 import math
 import operator
 
@@ -693,6 +694,8 @@ class RcamKernel:
         self.KT[:, :n_runs] = np.broadcast_to(self.K, (n_runs, N_CONST)).T
         #: the step's state, winds, controls, base values and stages (:data:`N_WORK`), the run index innermost
         self._work = np.zeros((N_WORK, m))
+        #: the work array's control rows, the runs' part (views made once: the work array lives as long)
+        self._controls = [row[:n_runs] for row in self._work[_W_CTL:_W_CTL + 8]]
         self._zeros3 = np.zeros((n_runs, 3))
         self._memo = None
         self.select(None)
@@ -703,10 +706,17 @@ class RcamKernel:
         airspeed only where one of them is given, and the flight path angle, track and ground speed likewise
         (some 20 ns a run each); the other rows always (a few ns)."""
         names = _STATE_PORTS + AIR_DATA_ROWS
-        self._names = [(j, name) for j, name in enumerate(names) if ports is None or name in ports]
-        given = {name for _, name in self._names}
+        #: the output rows' names, and which of them to give (the dictionary built by itertools.compress, in C)
+        self._all_names = names
+        self._given = [ports is None or name in ports for name in names]
+        given = self.given
         self._speeds = bool(given & {"cas", "mach"})
         self._path = bool(given & {"gamma", "track", "ground_speed"})
+
+    @property
+    def given(self) -> set[str]:
+        """The output ports :meth:`outputs` gives (:meth:`select`)."""
+        return set(itertools.compress(self._all_names, self._given))
 
     def _winds(self, u):
         winds = []
@@ -717,11 +727,10 @@ class RcamKernel:
 
     def _prepare(self, x, u) -> None:
         """The step at ``x``, inputs ``u`` into the work array (:func:`prepare`)."""
-        n, ctl = self.n, self._work[_W_CTL:_W_CTL + 8]
-        for j, name in enumerate(_CONTROL_PORTS):
-            ctl[j, :n] = u[name]
+        for row, name in zip(self._controls, _CONTROL_PORTS):
+            row[...] = u[name]
         wind, gust, rates = self._winds(u)
-        prepare(n, np.ascontiguousarray(x, dtype=float), wind, gust, rates, self.K, self.KT, self._work)
+        prepare(self.n, np.ascontiguousarray(x, dtype=float), wind, gust, rates, self.K, self.KT, self._work)
 
     def _prepared(self, t, x, u) -> bool:
         """Whether the work array holds the step at ``t``, ``x``, ``u`` (the output call's): the same time, the
@@ -748,7 +757,7 @@ class RcamKernel:
         # their place at the same address meanwhile)
         self._memo = (t, x, tuple(u.values()))
         n = self.n
-        return {name: out[j, :n] for j, name in self._names}
+        return dict(itertools.compress(zip(self._all_names, out[:, :n]), self._given))
 
     def derivative(self, x, u) -> np.ndarray:
         n = self.n

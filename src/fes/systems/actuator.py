@@ -388,7 +388,7 @@ class _ServoBank(MemberBank):
     def step(self, command, ring, k, rod, white):
         """(current, sensed, rod_next, rate_next) (M, n) of step ``k``; the command goes into ``ring``."""
         shape = rod.shape
-        current, sensed, rod_next, rate_next = (np.empty(shape) for _ in range(4))
+        current, sensed, rod_next, rate_next = np.empty(shape), np.empty(shape), np.empty(shape), np.empty(shape)
         self._servo_steps(np.ascontiguousarray(command, dtype=float), ring, k, rod, white, self.noise_on,
                           *self.params, self.whole, self.frac, self.interp, self.length, self.h,
                           current, sensed, rod_next, rate_next)  # fmt: skip
@@ -422,8 +422,8 @@ class FusedServos(FusedBlocks):
 
     def _commands(self, commands):
         command = self._command  # the members' commands stacked, a scratch array the kernel reads at once
-        for m, c in enumerate(commands):
-            command[m] = c
+        for row, c in zip(command, commands):  # (the rows' views made in C: a third faster than command[m])
+            row[...] = c
         return command
 
     def _step(self, z, commands):
@@ -433,8 +433,8 @@ class FusedServos(FusedBlocks):
                                                                self._white(k))
         surface, rod = z["surface"], z["rod"]
         outputs = []
-        for m in range(len(self.members)):  # output_ports' order
-            outputs += (surface[m], surface[m], rod[m], sensed[m], current[m])
+        for s, r, y, c in zip(surface, rod, sensed, current):  # output_ports' order, member by member
+            outputs += (s, s, r, y, c)
         z_next = {"k": z["k"] + 1, "rod": rod_next, "surface": rod_next, "surface_rate": rate_next,
                   "ring": ring, "held": sensed}
         return outputs, z_next
