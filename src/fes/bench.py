@@ -529,6 +529,17 @@ def _paired_ratios(flights: list[dict], peers: list[dict]) -> list[float] | None
     return [f["flight_seconds_per_second"] / p["flight_seconds_per_second"] for f, p in zip(flights, peers)]
 
 
+def _put_ratios(m: dict, ratios: list[float] | None) -> bool:
+    """Into measurement ``m``: the median of the rounds' ``ratios`` (and, from two rounds on, the rounds'
+    own); whether there were any."""
+    if ratios is None:
+        return False
+    m["ratio"] = float(np.median(ratios))
+    if len(ratios) > 1:
+        m["round_ratios"] = ratios
+    return True
+
+
 def _unlogged(logged: list[dict], bare: list[dict], peers: list[dict]) -> dict:
     """The ``closed_loop_unlogged`` measurement from the rounds' flights recording nothing (``bare``), each flown
     right after the logged one of its round and paired with the same JSBSim flight."""
@@ -538,11 +549,8 @@ def _unlogged(logged: list[dict], bare: list[dict], peers: list[dict]) -> dict:
          "fes": fes, "logging_share": float(np.median(shares)),
          "note": "the closed loop recording nothing, like JSBSim's flights; closed_loop records the scenario's "
                  "logged signals, as a campaign does"}  # fmt: skip
-    ratios = _paired_ratios(bare, peers)
-    if ratios is not None:
-        m["ratio"] = float(np.median(ratios))
-        if len(ratios) > 1:
-            m["round_ratios"], m["round_logging_shares"] = ratios, shares
+    if _put_ratios(m, _paired_ratios(bare, peers)) and len(shares) > 1:
+        m["round_logging_shares"] = shares
     return m
 
 
@@ -577,11 +585,7 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
         fes = _median_round(flights[n])
         m = {"measurement": "closed_loop", "flight_seconds_per_second": fes["flight_seconds_per_second"],
              "fes": fes, "peer": js, "targets": {"min": 10.0, "goal": 30.0}}  # fmt: skip
-        ratios = _paired_ratios(flights[n], peers[n])
-        if ratios is not None:
-            m["ratio"] = float(np.median(ratios))
-            if rounds > 1:
-                m["round_ratios"] = ratios
+        if _put_ratios(m, _paired_ratios(flights[n], peers[n])):
             m["targets"]["met"] = m["ratio"] >= 10.0
         report["measurements"].append(m)
         if unlogged:
