@@ -130,11 +130,17 @@ def _tropo_pressure(h):
 
 
 @jit(inline=True)
+def _strato_pressure(h):
+    """The stratosphere's exponential of :func:`_pressure` alone (Pa)."""
+    return _P_TROP * _el.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
+
+
+@jit(inline=True)
 def _pressure(h):
     """The ISA's static pressure (Pa) at ``h`` (m): the troposphere's power law as ``exp(E log(T / T0))`` and
     the stratosphere's exponential by :mod:`.elementary` (a select between them, so that loops vectorise)."""
     tropo = _tropo_pressure(h)
-    strato = _P_TROP * _el.exp(-_G0 * (h - _H_TROP) * _INV_STRAT)
+    strato = _strato_pressure(h)
     return tropo if h < _H_TROP else strato
 
 
@@ -606,7 +612,7 @@ def _base(n, X0, W, KT, B, ok_):
     for i in range(n):  # above the tropopause, the stratosphere's law: a loop of its own, which the one above
         # would otherwise compute for every run (a select evaluates both sides)
         if h_[i] >= _H_TROP and const_[i] == 0.0:
-            o_p[i] = _pressure(h_[i])
+            o_p[i] = _strato_pressure(h_[i])
 
 
 @jit(inline=True)
@@ -675,6 +681,8 @@ def rk4_step(n, K, KT, h, x_next, work):
 
 _CONTROL_PORTS = ("ail_li", "ail_lo", "ail_ri", "ail_ro", "elevator", "rudder", "throttle1", "throttle2")
 _STATE_PORTS = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "altitude", "eng1", "eng2")
+#: the rows of :func:`outputs`, in order
+_OUTPUT_ROWS = _STATE_PORTS + AIR_DATA_ROWS
 
 
 class RcamKernel:
@@ -705,10 +713,8 @@ class RcamKernel:
         others are ignored), or all of them for None. The kernel computes the Mach number and calibrated
         airspeed only where one of them is given, and the flight path angle, track and ground speed likewise
         (some 20 ns a run each); the other rows always (a few ns)."""
-        names = _STATE_PORTS + AIR_DATA_ROWS
-        #: the output rows' names, and which of them to give (the dictionary built by itertools.compress, in C)
-        self._all_names = names
-        self._given = [ports is None or name in ports for name in names]
+        #: which of the output rows to give (the dictionary built by itertools.compress, in C)
+        self._given = [ports is None or name in ports for name in _OUTPUT_ROWS]
         given = self.given
         self._speeds = bool(given & {"cas", "mach"})
         self._path = bool(given & {"gamma", "track", "ground_speed"})
@@ -716,7 +722,7 @@ class RcamKernel:
     @property
     def given(self) -> set[str]:
         """The output ports :meth:`outputs` gives (:meth:`select`)."""
-        return set(itertools.compress(self._all_names, self._given))
+        return set(itertools.compress(_OUTPUT_ROWS, self._given))
 
     def _winds(self, u):
         winds = []
@@ -757,7 +763,7 @@ class RcamKernel:
         # their place at the same address meanwhile)
         self._memo = (t, x, tuple(u.values()))
         n = self.n
-        return dict(itertools.compress(zip(self._all_names, out[:, :n]), self._given))
+        return dict(itertools.compress(zip(_OUTPUT_ROWS, out[:, :n]), self._given))
 
     def derivative(self, x, u) -> np.ndarray:
         n = self.n
