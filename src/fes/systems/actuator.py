@@ -314,8 +314,14 @@ class ServoActuator(Block):
 
     def update(self, t, x, z, u):
         z_next = self._memo.get(t, z, u)
-        if z_next is None and self._kernel and self._k.command_free:
-            z_next = self._k.with_command(self._memo.same_step(t, z), u["command"][None], single=True)
+        if z_next is None and not self.line.feedthrough:
+            # the command came later in the pass than the output call (the control laws' new one, at their
+            # hits); with a delay of a step or more in every run it only enters the delay line, so the output
+            # call's next state serves with the final command pushed instead (on either path: the numpy step of
+            # a faulty actuator costs some 60 us)
+            z_next = self._memo.same_step(t, z)
+            if z_next is not None:
+                z_next = dict(z_next, buffer=self.line.push(z["buffer"], u["command"]))
         return z_next if z_next is not None else self._step(t, z, u)[1]
 
     def describe(self):
@@ -370,17 +376,12 @@ class _ServoBank(MemberBank):
                 out[m, self.slots - buf.shape[1]:] = buf[:, ::-1].T
         return out
 
-    def with_command(self, z_next, command, single: bool = False):
-        """``z_next``, a step's next state computed with an earlier command array, with the step's final
-        ``command`` (M, n) as the delay line's newest sample (written into a group's ring in place; a copy of
-        a block's buffer); None where there is no such state. Exact where :attr:`command_free` (nothing else
-        of the step reads the command)."""
+    def with_command(self, z_next, command):
+        """``z_next``, a group's next state computed with an earlier command array, with the step's final
+        ``command`` (M, n) as the delay lines' newest sample (written into the ring in place); None where there
+        is no such state. Exact where :attr:`command_free` (nothing else of the step reads the command)."""
         if z_next is None:
             return None
-        if single:
-            buf = z_next["buffer"].copy()
-            buf[:, 0] = command[0]
-            return dict(z_next, buffer=buf)
         ring = z_next["ring"]
         ring[:, (int(z_next["k"][0]) - 1) % ring.shape[1]] = command
         return z_next
