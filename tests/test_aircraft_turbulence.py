@@ -157,11 +157,12 @@ def test_steady_wind_blows_from_its_direction():
                                atol=1e-12)
 
 
-@pytest.mark.parametrize("gust", [False, True])
-def test_compiled_wind_block_flies_the_numpy_one(gust):
+@pytest.mark.parametrize("gust, quiet", [(False, False), (True, False), (True, True)])
+def test_compiled_wind_block_flies_the_numpy_one(gust, quiet):
     """The wind block on the compiled path (fes.kernels.wind, its noise drawn in short blocks) against the
     numpy path: turbulence at altitudes in the three bands of the scales, per-run speeds, with and without a
-    discrete gust (whose distance flown only a gust reads), to 1e-9 over 300 steps."""
+    discrete gust (whose distance flown only a gust reads), to 1e-9 over 300 steps; with two quiet runs (a
+    batch's nominal runs), which fly in still air but for their gust, on both paths."""
     from fes import kernels
 
     if not kernels.HAVE_NUMBA:
@@ -176,7 +177,8 @@ def test_compiled_wind_block_flies_the_numpy_one(gust):
     for mode in ("numpy", "numba"):
         saved = kernels.use(mode)
         try:
-            b = make_block("atmosphere.wind", "wind", params, n_runs=n, base_step=dt, seed=4)
+            b = make_block("atmosphere.wind", "wind", params, n_runs=n, base_step=dt, seed=4,
+                           quiet=np.isin(np.arange(n), [1, 5]) if quiet else None)
         finally:
             kernels.use(saved)
         assert (b._kernel is not None) == (mode == "numba")
@@ -196,3 +198,9 @@ def test_compiled_wind_block_flies_the_numpy_one(gust):
     if gust:
         np.testing.assert_array_equal(out["numba.distance"], out["numpy.distance"])
         assert np.abs(out["numpy"][-1, :, 2]).max() > 1.0  # the gusts blew
+    if quiet:  # no turbulence in the quiet runs, 1 and 5: only their discrete gusts, from 1 s and 2 s
+        for mode in ("numpy", "numba"):
+            np.testing.assert_array_equal(out[mode][:, [1, 5], 3:], 0.0)
+            np.testing.assert_array_equal(out[mode][:100, 1, :3], 0.0)
+            np.testing.assert_array_equal(out[mode][:200, 5, :3], 0.0)
+            assert abs(out[mode][-1, 5, 2]) > 0.1

@@ -331,7 +331,7 @@ def test_dryden_kernel_matches_numpy(intensity):
         out = {key: np.empty_like(v) for key, v in k.items()}
         g, r = np.empty((n, 3)), np.empty((n, 3))
         kw.dryden_step(k["u"], k["v"], k["w"], k["p"], noise, tas, alt, 0.01, b, turb.W20[intensity], table,
-                       out["u"], out["v"], out["w"], out["p"], g, r)
+                       out["u"], out["v"], out["w"], out["p"], g, r, np.zeros(0, dtype=bool), g, r)
         k = out
     for key in s:
         assert _rel(k[key], s[key]) < 1e-9, key

@@ -295,6 +295,8 @@ class WindBlock(Block):
         self._turbulent = self.intensity != "none" and getattr(ctx, "noise", True)
         quiet = getattr(ctx, "quiet", None)
         self._quiet = quiet if self._turbulent and quiet is not None and quiet.any() else None
+        #: the quiet runs as the compiled step takes them (a bool per run, or none)
+        self._quiet_mask = np.zeros(0, dtype=bool) if self._quiet is None else np.ascontiguousarray(self._quiet, bool)
         self._noise = self._white_noise() if self._turbulent else None
         self._gust_amplitude = self._vector("gust_amplitude", 0.0)
         self._gust_length = self._vector("gust_length", 1.0)
@@ -412,5 +414,5 @@ class WindBlock(Block):
                "dryden_w": np.empty((n, 3)), "gust": np.empty((n, 3)), "gust_rates": np.empty((n, 3))}
         step(z["dryden_u"], z["dryden_v"], z["dryden_w"], z["dryden_p"], self._noise.next(), tas, alt, float(dt),
              wingspan, w20, table, new["dryden_u"], new["dryden_v"], new["dryden_w"], new["dryden_p"], new["gust"],
-             new["gust_rates"])
-        return self._hold_quiet(new, z)
+             new["gust_rates"], self._quiet_mask, z["gust"], z["gust_rates"])  # the quiet runs held in the kernel
+        return new

@@ -40,8 +40,10 @@ def make_block(
     operating_point: Mapping[str, np.ndarray] | None = None,
     attachments: list | None = None,
     use_catalogue: bool = True,
+    quiet=None,
 ) -> Block:
-    """An instance of the block registered for ``type_name``, with catalogue defaults for missing params."""
+    """An instance of the block registered for ``type_name``, with catalogue defaults for missing params;
+    ``quiet`` (a bool per run) marks the batch's nominal runs (:attr:`fes.graph.block.BlockContext.quiet`)."""
     cls = block_class(type_name)
     if cls is None:
         raise KeyError(f"no block registered for type {type_name!r}")
@@ -67,5 +69,6 @@ def make_block(
             out[key] = np.ascontiguousarray(np.broadcast_to(a, (n_runs, *a.shape)))
     runs = np.arange(n_runs, dtype=np.int64) if run_indices is None else np.asarray(run_indices, dtype=np.int64)
     ctx = BlockContext(name=name, n_runs=n_runs, base_step=base_step, seed=seed, run_indices=runs,
-                       operating_point=dict(operating_point or {}), attachments=list(attachments or []))
+                       operating_point=dict(operating_point or {}), attachments=list(attachments or []),
+                       quiet=None if quiet is None else np.asarray(quiet, dtype=bool))
     return cls(out, ctx)

@@ -110,9 +110,11 @@ def _pair(x1, x2, z, tau, tau_rot, dt, e):
 
 @jit
 def dryden_step(u, v, w, p, noise, tas, altitude, dt, wingspan, w20, table_sigma,
-                u_new, v_new, w_new, p_new, gust, rates):
+                u_new, v_new, w_new, p_new, gust, rates, quiet, gust_held, rates_held):
     """:func:`fes.aircraft.turbulence.dryden_step` for every run: the filter states after the step and the
-    gusts (n, 3) and gust rates (n, 3) of the new state. ``wingspan`` is (1,) or (n,).
+    gusts (n, 3) and gust rates (n, 3) of the new state. ``wingspan`` is (1,) or (n,). The runs where ``quiet``
+    (n,) or (0,) is true keep their states as they were and the gusts ``gust_held`` and rates ``rates_held``
+    (n, 3) (a nominal run flies in still air: :meth:`fes.aircraft.turbulence.WindBlock.update`).
 
     The filters run in a loop that vectorises (:func:`_filters`): the exponentials :mod:`.elementary`'s, the
     run index innermost (the states, noise and scales transposed into rows first, the results back after);
@@ -141,6 +143,12 @@ def dryden_step(u, v, w, p, noise, tas, altitude, dt, wingspan, w20, table_sigma
         for j in range(3):
             v_new[i, j], w_new[i, j] = out[1 + j, i], out[4 + j, i]
             gust[i, j], rates[i, j] = out[8 + j, i], out[11 + j, i]
+    for i in range(quiet.shape[0]):
+        if quiet[i]:
+            u_new[i], p_new[i] = u[i], p[i]
+            for j in range(3):
+                v_new[i, j], w_new[i, j] = v[i, j], w[i, j]
+                gust[i, j], rates[i, j] = gust_held[i, j], rates_held[i, j]
 
 
 @jit
