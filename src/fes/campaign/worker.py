@@ -309,8 +309,8 @@ class AlarmRecorder:
             return
         n = len(self.prev)
         now = np.asarray(signals[self._alarms]).reshape(n, -1) > 0.5
-        changed = now != self.prev
-        if changed.any():
+        if now.tobytes() != self.prev.tobytes():  # (bool arrays as bytes: 0.2 us against 3 for a != and .any())
+            changed = now != self.prev
             rows, cols = np.nonzero(changed)
             self._rows.append(rows)
             self._cols.append(cols)
