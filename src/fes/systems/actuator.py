@@ -414,6 +414,7 @@ class FusedServos(FusedBlocks):
                                 self.members[0].ctx.quiet)
         self._memo = StepMemo()
         self._command = np.empty((len(self.members), self.n_runs))
+        self._command_flat = self._command.reshape(-1)  # (a view: the rows one after the other)
 
     def initial_discrete(self):
         zs = [b.initial_discrete() for b in self.members]
@@ -422,10 +423,9 @@ class FusedServos(FusedBlocks):
         return out
 
     def _commands(self, commands):
-        command = self._command  # the members' commands stacked, a scratch array the kernel reads at once
-        for row, c in zip(command, commands):  # (the rows' views made in C: a third faster than command[m])
-            row[...] = c
-        return command
+        """The members' commands stacked (M, n), a scratch array the kernel reads at once (filled in one call)."""
+        np.concatenate(commands, out=self._command_flat)
+        return self._command
 
     def _step(self, z, commands):
         k = int(z["k"][0]) if self.n_runs else 0
