@@ -6,7 +6,7 @@ import pytest
 
 from fes.errors import AssemblyError
 from fes.systems.sensor import DelayLine
-from test_actuators_support import AILERON, DEG, H, block, run, servo
+from test_actuators_support import AILERON, DEG, H, block, fault, run, servo
 
 STEP = {"type": "source.step", "step_time": 0.5, "initial": 0.0}
 
@@ -139,3 +139,29 @@ def test_update_recomputes_when_the_input_changed_since_the_output_call():
     fresh = block("actuator.servo", "act", AILERON)
     np.testing.assert_array_equal(act.update(0.0, None, z, final)["rod"], fresh.update(0.0, None, z, final)["rod"])
     assert act.update(0.0, None, z, final)["rod"][0] > 0
+
+
+@pytest.mark.parametrize("faulty", [False, True])
+def test_update_after_a_later_command_pushes_it_into_the_delay_line(faulty):
+    """With a delay of a step or more, the command of a step only enters the delay line: an update that sees a
+    command the output call did not (the control laws' new one, later in the pass) takes the output call's next
+    state with the final command pushed, without computing the step again, on the compiled path and on the numpy
+    one (a faulty actuator's), and gives what a fresh block computes from the final command."""
+    params = {**AILERON, "delay": 0.025}
+    faults = [fault("fault.actuator.solid_jam", "act", onset=10.0)] if faulty else []
+    act = block("actuator.servo", "act", params, faults=faults)
+    assert not (faulty and act._kernel)  # a faulty actuator steps on the numpy path
+    z = act.initial_discrete()
+    early, final = {"command": np.array([1 * DEG])}, {"command": np.array([5 * DEG])}
+    act.output(0.3, None, z, early)
+    calls = []
+    real = act._step
+    act._step = lambda *a: calls.append(a) or real(*a)
+    got = act.update(0.3, None, z, final)
+    assert not calls
+    fresh = block("actuator.servo", "act", params, faults=faults)
+    want = fresh.update(0.3, None, z, final)
+    assert got.keys() == want.keys()
+    for key in want:
+        np.testing.assert_array_equal(got[key], want[key], err_msg=key)
+    assert got["buffer"][0, 0] == final["command"][0] and got["buffer"][0, 1] == z["buffer"][0, 0]
