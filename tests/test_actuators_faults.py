@@ -212,3 +212,18 @@ def test_bad_fault_records_are_clear_errors_with_the_fault_record_line():
     assert "not actuator faults" in _error([fault("fault.actuator.runaway", "sen")], {}, "sensor.angle")
     with pytest.raises(FaultError):
         block("actuator.servo", "act", AILERON, faults=[fault("fault.actuator.ofc_liquid", "act", frequency=0.0)])
+
+
+def test_a_fault_has_started_when_it_acts_in_some_run():
+    """``Injection.started`` (one comparison with the earliest onset) answers as ``active(t, h).any()``: onsets
+    per run, a run where the fault is disabled (its earlier onset does not count), a run that never sees it
+    (an infinite onset) and the onset's tolerance of a fraction of the sample time."""
+    from fes.systems.faults import ONSET_TOLERANCE, Injection
+
+    onset = np.array([2.0, 0.5, np.inf, 1.25])
+    inj = Injection("f", "fault.actuator.solid_jam", None, onset, np.array([True, False, True, True]), {}, {})
+    never = Injection("g", "fault.actuator.solid_jam", None, onset, np.zeros(4, dtype=bool), {}, {})
+    for t in (0.0, 0.5, 1.0, 1.25 - 0.5 * ONSET_TOLERANCE * H, 1.25 - 2 * ONSET_TOLERANCE * H, 1.25, 1.3, 2.0, 1e9):
+        assert inj.started(t, H) == bool(inj.active(t, H).any()), t
+        assert not never.started(t, H) and not never.active(t, H).any()
+    assert not inj.started(1.0, H) and inj.started(1.25, H)

@@ -240,9 +240,9 @@ class ServoActuator(Block):
         demand = self.current_gain * (command - sensed)
         current_open = np.zeros(n, dtype=bool)
         for f in self._current_faults:
-            on = f.active(t, h)
-            if not on.any():
+            if not f.started(t, h):
                 continue
+            on = f.active(t, h)
             if f.effect == "runaway":
                 r = f["rate"]
                 frac = np.where(r > 0, np.minimum(r * h / self.max_step, 1.0), 1.0)
@@ -253,19 +253,20 @@ class ServoActuator(Block):
             else:  # ofc_solid: the current is the sinusoid
                 demand = np.where(on, oscillation(f, t, "current_amplitude"), demand)
                 current_open |= on
-        current = np.clip(demand, -self.current_max, self.current_max)
+        # (the arrays' clip method: np.clip's wrapper around it costs some 2 us a call)
+        current = demand.clip(-self.current_max, self.current_max)
 
         # rod travel over the step: exact for the closed loop, h x rate for an open one; rate limit; stops
         closed = ~(sensor_open | current_open)
         travel = np.where(closed, self._closed_step, h) * self.valve_gain * demand
-        travel = np.clip(travel, -self.max_step, self.max_step)
+        travel = travel.clip(-self.max_step, self.max_step)
         for f in self._jams:
-            on = f.active(t, h)
-            if on.any():
-                to = rod if f.texts["jam_at"] == "onset" else np.clip(f["position"] - rod, -self.max_step,
-                                                                       self.max_step) + rod
+            if f.started(t, h):
+                on = f.active(t, h)
+                to = rod if f.texts["jam_at"] == "onset" else (f["position"] - rod).clip(-self.max_step,
+                                                                                          self.max_step) + rod
                 travel = np.where(on, to - rod, travel)
-        rod_next = np.clip(rod + travel, self._pmin, self._pmax)
+        rod_next = (rod + travel).clip(self._pmin, self._pmax)
 
         # the surface: with the rod, or floating after a disconnection
         loose = np.zeros(n, dtype=bool)
@@ -275,13 +276,13 @@ class ServoActuator(Block):
             trail = np.where(on, f["trail_position"], trail)
             loose |= on
         surface_next, rate_next = rod_next, (rod_next - rod) / h
-        if loose.any():
+        if self._disconnections and loose.any():
             x, v = surface - trail, z["surface_rate"]
             P = self._float
             fx = P[:, 0, 0] * x + P[:, 0, 1] * v + trail
             fv = P[:, 1, 0] * x + P[:, 1, 1] * v
             at_stop = (fx <= self._pmin) | (fx >= self._pmax)
-            fx = np.clip(fx, self._pmin, self._pmax)
+            fx = fx.clip(self._pmin, self._pmax)
             fv = np.where(at_stop, 0.0, fv)
             surface_next = np.where(loose, fx, surface_next)
             rate_next = np.where(loose, fv, rate_next)

@@ -46,7 +46,8 @@ Modes (:data:`FAULT_MODES`)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 from typing import Callable, Sequence
 
 import numpy as np
@@ -154,6 +155,8 @@ class Injection:
     values: dict[str, np.ndarray]
     texts: dict[str, str]
     location: Location | None = None
+    #: per sample period, the earliest time at which the fault acts in some run (see :meth:`started`)
+    _first: dict = field(default_factory=dict, repr=False)
 
     @property
     def effect(self) -> str:
@@ -162,6 +165,17 @@ class Injection:
     def active(self, t: float, period: float) -> np.ndarray:
         """Per run, whether the fault acts at the major step ``t`` (s); ``period`` is the block's sample time."""
         return self.enabled & (t >= self.onset - ONSET_TOLERANCE * period)
+
+    def started(self, t: float, period: float) -> bool:
+        """Whether the fault acts in some run at the major step ``t``: ``active(t, period).any()`` by one
+        comparison with the earliest of the runs' onsets (less tolerance) where it is enabled, found once (a
+        faulty block asks at every step, and an array operation and a reduction cost some 4 us)."""
+        first = self._first.get(period)
+        if first is None:
+            lead = (self.onset - ONSET_TOLERANCE * period)[self.enabled]
+            lead = lead[~np.isnan(lead)]
+            first = self._first[period] = float(lead.min()) if lead.size else math.inf
+        return t >= first
 
     def elapsed(self, t: float) -> np.ndarray:
         """Time since onset (s), per run (negative before it)."""
@@ -308,9 +322,9 @@ class SignalFaults:
         for inj in self.additive:
             if at_element is not None and (inj.effect == "noise") == at_element:
                 continue
-            on = inj.active(t, self.period)
-            if not on.any():
+            if not inj.started(t, self.period):
                 continue
+            on = inj.active(t, self.period)
             e = inj.effect
             if e in ("bias", "liquid_jam"):
                 d = inj["bias"]
@@ -332,9 +346,9 @@ class SignalFaults:
         replaced = np.zeros(reading.shape[0], dtype=bool)
         out = reading
         for inj in reversed(self.replacing):
-            on = inj.active(t, self.period)
-            if not on.any():
+            if not inj.started(t, self.period):
                 continue
+            on = inj.active(t, self.period)
             value = held if inj.effect == "stuck" else held + oscillation(inj, t, "amplitude")
             out = np.where(on, value, out)
             replaced |= on
