@@ -364,8 +364,8 @@ class _ServoBank(MemberBank):
         self.h = float(members[0].sample_time)
         self.slots = int(self.length.max()) + 1
         #: no run of any member reads the command of the same step (a delay of a step or more): then only the
-        #: newest sample of the delay line depends on the command
-        self.command_free = bool(np.all(self.whole >= 1))
+        #: newest sample of the delay line depends on the command (what a block alone asks of its line)
+        self.command_free = not any(b.line.feedthrough for b in members)
 
     def ring(self, states) -> np.ndarray:
         """The members' delay buffers (newest first, from their states) as the ring (M, R, n) at step 0:
