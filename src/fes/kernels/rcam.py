@@ -289,7 +289,12 @@ def _dynamics(K, run, state, rot, air, ctl):
     return d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11, d12, d13, f_x, f_y, f_z
 
 
-@jit(inline=True)
+#: :func:`_dynamics` compiled as a function of its own, for the one-run evaluation (the stages' fallback, rare):
+#: inlined there too, numba's typing of it would take some seconds more of a cold compile
+_dynamics_called = jit(_dynamics.py_func)
+
+
+@jit
 def _evaluate(x, ctl, wind, gust, rates, K, run, xdot, aux, trig):
     """RCAM at state ``x`` (14,) and controls ``ctl`` (8,) of one run (constants ``K[run]``): ``xdot`` (14,),
     and ``aux`` (:data:`N_AUX`,) = alpha, beta, tas, rho, specific force (3), ground velocity north-east-down
@@ -314,9 +319,9 @@ def _evaluate(x, ctl, wind, gust, rates, K, run, xdot, aux, trig):
     else:
         pressure = _pressure(h)
         rho = _RHO0 * (pressure * _INV_P0) * (_T0 / _temperature(h))
-    d = _dynamics(K, run, (u, v, w, p, q, r, x[12], x[13], sphi, cphi, sth, cth), rot,
-                  (ua, wa, pa, qa, ra, va_sq, inv_tas, alpha, beta, rho),
-                  (ctl[0], ctl[1], ctl[2], ctl[3], ctl[4], ctl[5], ctl[6], ctl[7]))
+    d = _dynamics_called(K, run, (u, v, w, p, q, r, x[12], x[13], sphi, cphi, sth, cth), rot,
+                         (ua, wa, pa, qa, ra, va_sq, inv_tas, alpha, beta, rho),
+                         (ctl[0], ctl[1], ctl[2], ctl[3], ctl[4], ctl[5], ctl[6], ctl[7]))
     for j in range(14):
         xdot[j] = d[j]
     aux[0] = alpha
@@ -357,7 +362,7 @@ AIR_DATA_ROWS = ("alpha", "beta", "tas", "cas", "mach", "nx", "ny", "nz", "gamma
 
 @jit
 def outputs(n, out, work, speeds, path):
-    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state that :func:`prepare` has evaluated
+    """RCAM's outputs as :func:`fes.aircraft.rcam.outputs_of` at the state that :func:`_prepare` has evaluated
     into ``work``: ``out`` (25, m), m >= n, columns ``:n`` = the 14 states, then :data:`AIR_DATA_ROWS`; the
     calibrated airspeed and Mach number only where ``speeds``, the flight path angle, track and ground speed
     only where ``path`` (their rows are left as they were otherwise: some 20 ns a run each, for ports that
@@ -434,7 +439,7 @@ def _path(n, out, K1, ok_):
 
 # -- the model over runs: the step's evaluation and the RK4 stages -----------------------------------------------
 #
-# A step evaluates the model at its state (:func:`prepare`: sin, cos, atan2, asin and the ISA pressure by
+# A step evaluates the model at its state (:func:`_prepare`: sin, cos, atan2, asin and the ISA pressure by
 # :mod:`.elementary` in a loop that vectorises, :func:`_base`; it keeps those values, ``base``); inside the step
 # the state moves little, so the RK4 stages take them from the step's by short series: the attitude's sin and
 # cos by the angle sums (:func:`_shift_series`), alpha by atan2's difference formula, beta by asin's, the ISA
@@ -632,12 +637,12 @@ def _base_one(i, X0, W, B):
     B[B_SB, i], B[B_CB, i], B[B_BETA, i] = s_beta, math.sqrt(1.0 - s_beta * s_beta), _el.asin(s_beta)
 
 
-@jit
-def prepare(n, x, wind, gust, rates, K, KT, work):
+@jit(inline=True)
+def _prepare(n, x, wind, gust, rates, K, KT, work):
     """A step's evaluation at its state ``x`` (n, 14) with winds (n, 3) and the controls in ``work``'s rows
     (:data:`N_WORK`, m): the state and winds transposed into ``work``, the values the stages start from there
     (``base``), and the derivative (RCAM's first RK4 stage) and air data at ``x``, for :func:`outputs` and
-    :func:`rk4_step`."""
+    :func:`_rk4`."""
     X0, W, CT = work[_W_X0:_W_X0 + 14], work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8]
     S, B, K1 = work[_W_S:_W_S + N_STAGE], work[_W_BASE:_W_BASE + N_BASE], work[_W_K1:_W_K1 + 14]
     for i in range(n):
@@ -654,9 +659,9 @@ def prepare(n, x, wind, gust, rates, K, KT, work):
     _stage_fallback(0, n, X0, W, CT, K, S, K1)
 
 
-@jit
-def rk4_step(n, K, KT, h, x_next, work):
-    """One classic RK4 step of RCAM with the inputs held, from the step :func:`prepare` left in ``work``:
+@jit(inline=True)
+def _rk4(n, K, KT, h, x_next, work):
+    """One classic RK4 step of RCAM with the inputs held, from the step :func:`_prepare` left in ``work``:
     ``x_next`` (n, 14) = ``x + h/6 (k1 + 2 (k2 + k3) + k4)``, the stages by :func:`_stage`."""
     X0, XS = work[_W_X0:_W_X0 + 14], work[_W_XS:_W_XS + 14]
     K1, K2, K3, K4 = (work[_W_K1:_W_K1 + 14], work[_W_K2:_W_K2 + 14], work[_W_K3:_W_K3 + 14],
@@ -677,6 +682,19 @@ def rk4_step(n, K, KT, h, x_next, work):
             x_next[i, j] = X0[j, i] + sixth * (K1[j, i] + 2.0 * (K2[j, i] + K3[j, i]) + K4[j, i])
 
 
+@jit
+def step(n, x, wind, gust, rates, K, KT, work, start, advance, h, x_next):
+    """The step in the work array: with ``start``, its evaluation at ``x`` (:func:`_prepare`, what the output
+    call needs); with ``advance``, the RK4 step from there into ``x_next`` (:func:`_rk4`).
+
+    One entry point for both, because LLVM optimises the stages' code (some 10 s for a cold cache) once for
+    each function that calls it, with the callee's code copied into the caller's module."""
+    if start:
+        _prepare(n, x, wind, gust, rates, K, KT, work)
+    if advance:
+        _rk4(n, K, KT, h, x_next, work)
+
+
 # -- the block's side -------------------------------------------------------------------------------------------
 
 _CONTROL_PORTS = ("ail_li", "ail_lo", "ail_ri", "ail_ro", "elevator", "rudder", "throttle1", "throttle2")
@@ -688,7 +706,7 @@ _OUTPUT_ROWS = _STATE_PORTS + AIR_DATA_ROWS
 class RcamKernel:
     """What :class:`fes.aircraft.rcam.RcamBlock` calls on the compiled path: outputs, derivative, RK4 step.
 
-    The output call of a major step evaluates the model at ``x_k`` anyway (:func:`prepare`); what it leaves in
+    The output call of a major step evaluates the model at ``x_k`` anyway (:func:`_prepare`); what it leaves in
     the work array (the derivative, the base values the stages start from, the transposed inputs) serves
     the RK4 step of the same step when that step sees the same time, state buffer and input arrays (the engine
     never writes into an array it handed out).
@@ -705,6 +723,7 @@ class RcamKernel:
         #: the work array's control rows, the runs' part (views made once: the work array lives as long)
         self._controls = [row[:n_runs] for row in self._work[_W_CTL:_W_CTL + 8]]
         self._zeros3 = np.zeros((n_runs, 3))
+        self._no_state = np.zeros((0, 14))  # what :func:`step` does not read or write, of the same types
         self._memo = None
         self.select(None)
 
@@ -731,12 +750,19 @@ class RcamKernel:
             winds.append(self._zeros3 if w is None else np.ascontiguousarray(w, dtype=float))
         return winds
 
-    def _prepare(self, x, u) -> None:
-        """The step at ``x``, inputs ``u`` into the work array (:func:`prepare`)."""
-        for row, name in zip(self._controls, _CONTROL_PORTS):
-            row[...] = u[name]
-        wind, gust, rates = self._winds(u)
-        prepare(self.n, np.ascontiguousarray(x, dtype=float), wind, gust, rates, self.K, self.KT, self._work)
+    def _step(self, x, u, h: float = 0.0, x_next=None) -> None:
+        """The step at ``x``, inputs ``u`` into the work array (:func:`_prepare`), and with ``x_next`` the RK4
+        step into it; without ``x`` (None) the RK4 step alone."""
+        start, advance = x is not None, x_next is not None
+        if start:
+            for row, name in zip(self._controls, _CONTROL_PORTS):
+                row[...] = u[name]
+            wind, gust, rates = self._winds(u)
+            x = np.ascontiguousarray(x, dtype=float)
+        else:
+            x, wind, gust, rates = self._no_state, self._zeros3, self._zeros3, self._zeros3
+        step(self.n, x, wind, gust, rates, self.K, self.KT, self._work, start, advance, float(h),
+             x_next if advance else self._no_state)
 
     def _prepared(self, t, x, u) -> bool:
         """Whether the work array holds the step at ``t``, ``x``, ``u`` (the output call's): the same time, the
@@ -754,7 +780,7 @@ class RcamKernel:
         return all(a[k] == b[k] for k in ("data", "shape", "strides", "typestr"))
 
     def outputs(self, t, x, u) -> dict:
-        self._prepare(x, u)
+        self._step(x, u)
         # rows of row_length: the kernel writes a run's 25 outputs down a column, and rows a multiple of 4 KiB
         # apart (512 or 2,048 runs) would share cache sets (the outputs took 90 ns a run instead of 40)
         out = np.empty((25, self._work.shape[1]))
@@ -777,8 +803,7 @@ class RcamKernel:
         return xdot
 
     def rk4_step(self, t, h, x, u) -> np.ndarray:
-        if not self._prepared(t, x, u):  # else the output call prepared this very step
-            self._prepare(x, u)
         x_next = np.empty((self.n, 14))
-        rk4_step(self.n, self.K, self.KT, float(h), x_next, self._work)
+        # the output call's evaluation of this very step, else this step's own
+        self._step(None if self._prepared(t, x, u) else x, u, h, x_next)
         return x_next
