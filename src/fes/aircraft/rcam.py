@@ -599,7 +599,7 @@ class RcamBlock(Block):
 
         #: the compiled path (fes.kernels), or None for numpy
         self._kernel = None
-        if kernels.enabled():
+        if kernels.enabled("rcam"):
             from ..kernels.rcam import RcamKernel
 
             self._kernel = RcamKernel(self.constants, self.n_runs)

@@ -47,6 +47,7 @@ JIT cache
 
 from __future__ import annotations
 
+import contextlib
 import os
 
 _MODE = os.environ.get("FES_KERNELS", "numba").strip().lower() or "numba"
@@ -61,9 +62,27 @@ except ImportError:  # pragma: no cover - depends on the environment
     HAVE_NUMBA = False
 
 
-def enabled() -> bool:
-    """True where blocks built now use the compiled kernels."""
-    return HAVE_NUMBA and _MODE == "numba"
+#: kernels that blocks built now leave for their numpy path (:func:`held_back`)
+_HELD_BACK: frozenset[str] = frozenset()
+
+
+def enabled(kernel: str | None = None) -> bool:
+    """True where blocks built now use the compiled kernels; with ``kernel`` (a kernel's name, as
+    :func:`held_back` takes it), where they use that one."""
+    return HAVE_NUMBA and _MODE == "numba" and kernel not in _HELD_BACK
+
+
+@contextlib.contextmanager
+def held_back(*names: str):
+    """Blocks built inside take their numpy path in place of the kernels ``names`` (``"rcam"``): a process
+    that warms the JIT cache (:mod:`fes.campaign.warmup`) leaves those to another one, which compiles them
+    meanwhile."""
+    global _HELD_BACK
+    saved, _HELD_BACK = _HELD_BACK, _HELD_BACK | frozenset(names)
+    try:
+        yield
+    finally:
+        _HELD_BACK = saved
 
 
 def use(mode: str) -> str:
