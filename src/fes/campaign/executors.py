@@ -10,6 +10,8 @@ Workers get the database once (pickled, so a database built in Python works as w
 files) and import the plugin modules that register extra blocks. BLAS and OpenMP pools are pinned to one
 thread per worker: the variables are set in the environment each worker process starts with, before it
 imports numpy, since runs are parallel over processes and nested threads only compete for the cores.
+Local processes warm numba's cache before their first chunks, sharing the compilation out
+(``warm_up(task)``, :mod:`fes.campaign.warmup`).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import multiprocessing
 import multiprocessing.connection
 import os
 import pickle
+import tempfile
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator
 
@@ -73,6 +76,10 @@ class Executor:
     def map(self, tasks: Iterable) -> Iterator:
         raise NotImplementedError
 
+    def warm_up(self, task) -> None:
+        """Have the workers warm the JIT cache on a small copy of the chunk ``task`` before their first chunks,
+        the compilation shared among them (:mod:`fes.campaign.warmup`); by default nothing."""
+
     def close(self) -> None:
         pass
 
@@ -113,6 +120,7 @@ def _process_main(conn) -> None:
     try:
         payload: WorkerPayload = pickle.loads(conn.recv_bytes())
         from ..graph.block import registered_types
+        from .warmup import WarmUp, warm
         from .worker import import_plugins, run_task, worker_label
 
         import_plugins(payload.plugins)
@@ -128,6 +136,9 @@ def _process_main(conn) -> None:
             return
         if task is None:
             return
+        if isinstance(task, WarmUp):  # no reply: the driver has sent the first chunk already
+            warm(payload.db, task)
+            continue
         conn.send(("result", run_task(payload.db, task)))
 
 
@@ -166,12 +177,25 @@ class ProcessExecutor(Executor):
         self._payload = b""
         self.restarts = 0
         self._stillborn = 0
+        self._lock: str | None = None
 
     def start(self, payload: WorkerPayload) -> None:
         self._payload = pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)
         with pinned_threads():
             for _ in range(self.workers):
                 self._pool.append(self._spawn())
+
+    def warm_up(self, task) -> None:
+        from .warmup import shares
+
+        if self._lock is None:
+            fd, self._lock = tempfile.mkstemp(prefix="fes-warm-up-", suffix=".lock")
+            os.close(fd)
+        for w, share in zip(self._pool, shares(task, len(self._pool), self._lock)):
+            try:
+                w.conn.send(share)  # read after the worker's set-up, before its first chunk
+            except (BrokenPipeError, OSError):
+                pass  # it died: map() starts another, which does without
 
     def _spawn(self) -> _Worker:
         parent, child = self._ctx.Pipe(duplex=True)
@@ -286,6 +310,10 @@ class ProcessExecutor(Executor):
                 w.process.join()
             w.conn.close()
         self._pool = []
+        if self._lock is not None:
+            with contextlib.suppress(OSError):
+                os.remove(self._lock)
+            self._lock = None
 
 
 # -- Dask -------------------------------------------------------------------------------------------------

@@ -377,6 +377,9 @@ def run_campaign(
         folder.record(plan_json, done)
         resumed = len(done)
         pending = [c.index for c in lay.chunks if c.index not in done]
+        if pending:  # a chunk with sampled runs, whose noise draws compile too
+            sampled = [c for c in pending if not lay.nominal[lay.chunks[c].start:lay.chunks[c].stop].all()]
+            executor.warm_up(next(_tasks(plan, (sampled or pending)[:1])))
 
         bar = _progress_bar(lay.n_runs, sum(v["n_runs"] for v in done.values()), progress)
         counts: dict[str, int] = {}
