@@ -41,8 +41,11 @@ JIT cache
     The kernels are compiled on first use and cached on disk (``cache=True``): numba writes the cache in a
     ``__pycache__`` folder beside this package, or, where that is not writable (a wheel installed into a
     read-only site-packages), in ``NUMBA_CACHE_DIR`` or the user's cache folder. So one process per
-    environment pays the compilation (some 40 s for the kernels of the benchmark's closed loop); CI keeps it
-    across the test session and every worker of a campaign loads the compiled code in a fraction of a second.
+    environment pays the compilation (some 70 s on one core for a fault scenario of the benchmark with the
+    three reference designs, two thirds of it RCAM's step; a campaign's local workers share it out,
+    :mod:`fes.campaign.warmup`); CI keeps it across the test session and every later process loads the
+    compiled code in a fraction of a second. LLVM optimises a compiled callee's code again inside every
+    function that calls it, so a long loop is best called from one entry point (:func:`.rcam.step`).
 """
 
 from __future__ import annotations
