@@ -97,3 +97,37 @@ def test_rcam_held_back_takes_its_numpy_path():
         assert kernel() is None
         assert kernels.enabled("servo") == kernels.enabled()
     assert (kernel() is not None) == kernels.enabled()
+
+
+_ASIDE_THEN_STEP = """
+import numpy as np
+from fes.aircraft.rcam import RcamConstants
+from fes.kernels import rcam as kr
+
+kr.compile_aside()
+n = 3
+x = np.zeros((n, 14))
+x[:, 0], x[:, 11], x[-1, 6] = 80.0, 1000.0, 5.0  # the last run outside the fast functions' domains
+ports = {name: np.zeros(n) for name in kr._CONTROL_PORTS}
+ports.update({p: np.zeros((n, 3)) for p in ("wind", "gust", "gust_rates")})
+kernel = kr.RcamKernel(RcamConstants(), n)
+kernel.outputs(0.0, x, ports)
+kernel.rk4_step(0.0, 0.01, x, ports)
+print(len(kr._stage_fallback.signatures), len(kr.outputs.signatures))
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not kernels.enabled(), reason="the compiled kernels are not in use")
+def test_rcam_compiled_aside_is_what_its_step_calls(tmp_path):
+    """The second share compiles part of RCAM's kernels for the first: of the very types its step then calls
+    them with, so that nothing is compiled twice (a constant argument would have numba compile another). In a
+    process with a cache of its own: a step loaded from the cache types none of its calls."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    out = subprocess.run([sys.executable, "-c", _ASIDE_THEN_STEP], env=env, capture_output=True, text=True,
+                         timeout=600, check=True).stdout
+    assert out.split() == ["1", "1"]

@@ -144,7 +144,7 @@ def _stage_at(kernel, n, xs):
     args = (w[kr._W_WIND:kr._W_WIND + 9], w[kr._W_CTL:kr._W_CTL + 8])
     S = w[kr._W_S:kr._W_S + kr.N_STAGE]
     kr._stage(0, n, XS, w[kr._W_X0:kr._W_X0 + 14], *args, kernel.KT, w[kr._W_BASE:kr._W_BASE + kr.N_BASE], S, XD)
-    kr._stage_fallback(0, n, XS, *args, kernel.K, S, XD)
+    kr._stage_fallback(n, XS, *args, kernel.K, S, XD)
     return XD[:, :n].T, S[kr.S_OK, :n].copy()
 
 

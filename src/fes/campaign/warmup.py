@@ -6,9 +6,10 @@ the benchmark with the three reference designs, two thirds of it RCAM's step. Be
 workers fly a small copy of one chunk instead (two runs, a few steps), each compiling a share:
 
 - the first worker the whole loop, RCAM's kernels first in the pass, and holds a lock meanwhile;
-- the second the same with RCAM on its numpy path (:func:`fes.kernels.held_back`), which compiles the other
-  kernels into the cache before the first worker reaches them; it then waits for the lock, and loads RCAM
-  from the cache instead of compiling it too;
+- the second the parts of RCAM's kernels that the first gets to last (:func:`fes.kernels.rcam.compile_aside`),
+  then the loop with RCAM on its numpy path (:func:`fes.kernels.held_back`), which puts the other kernels in
+  the cache before the first worker reaches them; it then waits for the lock, and loads RCAM's step from the
+  cache instead of compiling it too;
 - any other worker waits for the lock.
 
 Nothing is shared but numba's cache on disk, so the results are what they would have been. With a warm
@@ -71,6 +72,10 @@ def warm(db, share: WarmUp) -> tuple[float, str]:
                 simulate_chunk(db, share.task)
         else:
             if share.part == 1:
+                if kernels.enabled():
+                    from ..kernels.rcam import compile_aside
+
+                    compile_aside()  # the parts of RCAM's kernels that the first share gets to last
                 with kernels.held_back("rcam"):
                     simulate_chunk(db, share.task)
             with _locked(share.lock, exclusive=False):

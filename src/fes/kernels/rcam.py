@@ -562,13 +562,14 @@ def _stage_dynamics(lo, hi, XS, W, CT, KT, S, XD):
 
 
 @jit
-def _stage_fallback(lo, hi, XS, W, CT, K, S, XD):
-    """The runs of a stage that :func:`_stage` marked: :func:`_evaluate`, one run at a time."""
+def _stage_fallback(n, XS, W, CT, K, S, XD):
+    """The runs of a stage that :func:`_stage` marked: :func:`_evaluate`, one run at a time. (Its callers pass
+    no constant, which numba would compile a version of its own for: :func:`compile_aside` compiles it.)"""
     shared = K.shape[0] == 1
     xs, ctl, wind, gust, rates = np.empty(14), np.empty(8), np.empty(3), np.empty(3), np.empty(3)
     trig, aux, xdot = np.empty(6), np.empty(N_AUX), np.empty(14)
     ok = S[S_OK]
-    for i in range(lo, hi):
+    for i in range(n):
         if ok[i] != 0.0:
             continue
         for j in range(14):
@@ -656,7 +657,7 @@ def _prepare(n, x, wind, gust, rates, K, KT, work):
         if ok[i] == 0.0:
             _base_one(i, X0, W, B)
     _stage(0, n, X0, X0, W, CT, KT, B, S, K1)
-    _stage_fallback(0, n, X0, W, CT, K, S, K1)
+    _stage_fallback(n, X0, W, CT, K, S, K1)
 
 
 @jit(inline=True)
@@ -675,7 +676,7 @@ def _rk4(n, K, KT, h, x_next, work):
             for i in range(n):
                 xs[i] = x0[i] + step * dj[i]
         _stage(0, n, XS, X0, W, CT, KT, B, S, kout)
-        _stage_fallback(0, n, XS, W, CT, K, S, kout)
+        _stage_fallback(n, XS, W, CT, K, S, kout)
     sixth = h / 6.0
     for i in range(n):
         for j in range(14):
@@ -807,3 +808,18 @@ class RcamKernel:
         # the output call's evaluation of this very step, else this step's own
         self._step(None if self._prepared(t, x, u) else x, u, h, x_next)
         return x_next
+
+
+def compile_aside() -> None:
+    """Compile (or load from the cache) the kernels that :func:`step` calls last and :func:`outputs`, on small
+    arrays of the types :class:`RcamKernel` passes, so that a process compiling :func:`step` meanwhile finds
+    them in the cache when it gets to them (some 12 of its 45 s for a cold cache; :mod:`fes.campaign.warmup`)."""
+    from ..aircraft.rcam import RcamConstants
+
+    k = RcamKernel(RcamConstants(), 2)
+    work = k._work
+    S = work[_W_S:_W_S + N_STAGE]
+    S[S_OK] = 1.0  # no run to evaluate again: the call compiles and returns
+    _stage_fallback(k.n, work[_W_XS:_W_XS + 14], work[_W_WIND:_W_WIND + 9], work[_W_CTL:_W_CTL + 8], k.K, S,
+                    work[_W_K2:_W_K2 + 14])
+    outputs(k.n, np.empty((25, work.shape[1])), work, k._speeds, k._path)
