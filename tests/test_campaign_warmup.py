@@ -11,7 +11,7 @@ import pytest
 
 from fes import kernels
 from fes.campaign import warmup
-from fes.campaign.runner import _tasks, plan_campaign
+from fes.campaign.runner import plan_campaign, warm_up_chunk
 from fes.campaign.spec import CampaignSpec
 from fes.db import load
 
@@ -21,9 +21,9 @@ def benchmark_chunk():
     """The shipped database and the first chunk of its benchmark campaign with sampled runs."""
     db = load()
     plan = plan_campaign(db, CampaignSpec.from_db(db, "benchmark"))
-    lay = plan.layout
-    first = next(c.index for c in lay.chunks if not lay.nominal[c.start:c.stop].all())
-    return db, next(_tasks(plan, [first]))
+    task = warm_up_chunk(plan, range(len(plan.layout.chunks)))
+    assert task.unit_points is not None  # sampled runs: their noise draws compile too
+    return db, task
 
 
 @pytest.mark.skipif(not kernels.enabled(), reason="the compiled kernels are not in use")

@@ -261,6 +261,14 @@ def _tasks(plan: Plan, pending: Sequence[int]):
         )
 
 
+def warm_up_chunk(plan: Plan, pending: Sequence[int]) -> ChunkTask:
+    """The task of the first of the ``pending`` chunks with sampled runs (whose noise draws compile too), else
+    of the first: what the workers' warm-up flies a small copy of (:mod:`fes.campaign.warmup`)."""
+    lay = plan.layout
+    sampled = [c for c in pending if not lay.nominal[lay.chunks[c].start:lay.chunks[c].stop].all()]
+    return next(_tasks(plan, (sampled or list(pending))[:1]))
+
+
 def _shard_info(plan: Plan, task: ChunkTask) -> ShardInfo:
     lay = plan.layout
     ch = lay.chunks[task.chunk]
@@ -377,9 +385,8 @@ def run_campaign(
         folder.record(plan_json, done)
         resumed = len(done)
         pending = [c.index for c in lay.chunks if c.index not in done]
-        if pending:  # a chunk with sampled runs, whose noise draws compile too
-            sampled = [c for c in pending if not lay.nominal[lay.chunks[c].start:lay.chunks[c].stop].all()]
-            executor.warm_up(next(_tasks(plan, (sampled or pending)[:1])))
+        if pending:
+            executor.warm_up(warm_up_chunk(plan, pending))
 
         bar = _progress_bar(lay.n_runs, sum(v["n_runs"] for v in done.values()), progress)
         counts: dict[str, int] = {}
