@@ -3,6 +3,8 @@ either kernel path, whatever the signals' shapes, dtypes and layouts."""
 
 from __future__ import annotations
 
+import mmap
+
 import numpy as np
 import pytest
 
@@ -58,10 +60,7 @@ def test_recorder_without_signals(mode):
 
 
 def test_logs_are_separate_arrays_of_one_aligned_buffer():
-    """Each log is a C-ordered array of its own memory on a cache line of its own; a log of some megabytes
-    starts on a 2 MiB boundary, where the kernel can back it with huge pages."""
-    from fes.graph.engine import _HUGE_PAGE
-
+    """Each log is a C-ordered array of its own memory on a cache line of its own."""
     shapes = {"a.x": (), "b.y": (3,), "c.z": (), "d.w": (2, 2)}
     for n_runs, n_log, big in ((5, 7, False), (512, 3001, True)):
         logs = _Recorder(shapes, n_runs, n_log).finish()
@@ -74,4 +73,29 @@ def test_logs_are_separate_arrays_of_one_aligned_buffer():
             for b in arrays[i + 1:]:
                 assert not np.shares_memory(a, b)
         if big:
-            assert arrays[0].ctypes.data % _HUGE_PAGE == 0
+            assert arrays[0].ctypes.data % 4096 == 0
+
+
+@pytest.mark.skipif(not hasattr(mmap, "MAP_POPULATE"), reason="Linux's MAP_POPULATE")
+def test_logs_of_some_megabytes_are_written_without_page_faults():
+    """The pages of a large log are present before the simulation writes them: filling 55 MB of logs (some
+    13,500 pages of 4 KiB) takes next to no page fault, where a mapping left to fault takes one a page."""
+    import resource
+
+    def faults():
+        return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+
+    shapes = {"a.x": (), "b.y": (3,), "c.z": (), "d.w": (2, 2)}
+    logs = _Recorder(shapes, 512, 3001).finish()
+    pages = sum(log.nbytes for log in logs.values()) // 4096
+    before = faults()
+    for log in logs.values():
+        log[...] = 1.0
+    assert faults() - before < pages // 100
+    lazy_pages = mmap.mmap(-1, pages * 4096, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    if hasattr(mmap, "MADV_NOHUGEPAGE"):  # 4 KiB pages, one fault each, where huge pages are on for all
+        lazy_pages.madvise(mmap.MADV_NOHUGEPAGE)
+    lazy = np.frombuffer(lazy_pages, np.float32)
+    before = faults()
+    lazy[...] = 1.0
+    assert faults() - before > pages // 2  # (what the count tells apart)

@@ -598,24 +598,44 @@ _HUGE_PAGE = 2 << 20
 
 
 def _log_arrays(shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
-    """Uninitialised float32 arrays of ``shapes``, consecutive in one buffer that starts on a huge page, each
-    on a cache line of its own.
+    """Uninitialised float32 arrays of ``shapes``, consecutive in one buffer, each on a cache line of its own.
 
-    The logs are written for the first time during the simulation, so each of their pages costs a fault and
-    the kernel's zeroing there. numpy asks for transparent huge pages on arrays of 4 MiB or more, but the
-    kernel can only use one where a whole aligned 2 MiB lies inside the array: with one array per signal (6 MB
-    each at 512 runs of 60 s) a good part of every one was on 4 KiB pages, and touching them cost 0.35 ns a
-    byte here against 0.12 for one aligned buffer. (The buffer lives as long as any of its logs.)
+    Every page of the logs is written during the simulation, so each costs the kernel a fault and its
+    zeroing. A buffer of some megabytes is therefore a mapping whose pages the kernel makes present in one
+    call (:func:`_populated`). The 430 MB of 512 runs logged for 60 s took 0.20 s that way here, against
+    0.31 s in 105,000 faults on 4 KiB pages, and 0.07 to 0.64 s in a new process on the huge pages that
+    numpy asks for (the kernel compacts memory to find them). Where there is no such mapping (not Linux), it
+    is one array on a 2 MiB boundary, so that the kernel can back the whole of it with huge pages. (The
+    buffer lives as long as any of its logs.)
     """
     sizes = [-(-int(np.prod(shape, dtype=int)) // 16) * 16 for shape in shapes.values()]  # whole 64-byte lines
-    align = _HUGE_PAGE if 4 * sum(sizes) >= 2 * _HUGE_PAGE else 64  # (bytes) a small log: a cache line
-    raw = np.empty(sum(sizes) + align // 4, dtype=np.float32)
+    big = 4 * sum(sizes) >= 2 * _HUGE_PAGE
+    raw = _populated(sum(sizes)) if big else None
+    align = 64  # (bytes) a cache line; a mapping starts on a page
+    if raw is None:
+        align = _HUGE_PAGE if big else 64
+        raw = np.empty(sum(sizes) + align // 4, dtype=np.float32)
     start = (-raw.ctypes.data % align) // 4
     out = {}
     for (name, shape), size in zip(shapes.items(), sizes):
         out[name] = raw[start:start + int(np.prod(shape, dtype=int))].reshape(shape)
         start += size
     return out
+
+
+def _populated(size: int) -> np.ndarray | None:
+    """float32 (size,) on a private anonymous mapping whose pages the kernel has made present (zeroed) in the
+    call, Linux's ``MAP_POPULATE``; None where the platform has no such flag or the mapping fails."""
+    import mmap
+
+    flag = getattr(mmap, "MAP_POPULATE", None)
+    if flag is None:
+        return None
+    try:
+        pages = mmap.mmap(-1, 4 * size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS | flag)
+    except (OSError, ValueError):
+        return None
+    return np.frombuffer(pages, dtype=np.float32)  # (the array holds the mapping, unmapped with its last view)
 
 
 class _Recorder:
