@@ -158,8 +158,9 @@ def _closed_loop_worker(kind, runs, duration, seed, log, sensor_time, barrier, q
             if barrier is not None:
                 barrier.wait()
             before = _system_time()
+            start = time.perf_counter()  # the whole call: the logs' allocation and first touch included
             res = engine.run(duration, log=names, decimation=asm.scenario.decimation)
-            wall, state = res.wall_time, res.final_state
+            wall, state = time.perf_counter() - start, res.final_state
         else:
             loop = HandLoop(asm)
             setup = time.perf_counter() - t0
