@@ -604,9 +604,10 @@ def _log_arrays(shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
     zeroing. A buffer of some megabytes is therefore a mapping whose pages the kernel makes present in one
     call (:func:`_populated`). The 430 MB of 512 runs logged for 60 s took 0.20 s that way here, against
     0.31 s in 105,000 faults on 4 KiB pages, and 0.07 to 0.64 s in a new process on the huge pages that
-    numpy asks for (the kernel compacts memory to find them). Where there is no such mapping (not Linux), it
-    is one array on a 2 MiB boundary, so that the kernel can back the whole of it with huge pages. (The
-    buffer lives as long as any of its logs.)
+    numpy asks for (the kernel compacts memory to find them); the 1.7 GB of 2,048 runs about 1.0 s, against
+    0.9 to 3.1 s on huge pages. Where there is no such mapping (not Linux), it is one array on a 2 MiB
+    boundary, so that the kernel can back the whole of it with huge pages. (The buffer lives as long as any
+    of its logs.)
     """
     sizes = [-(-int(np.prod(shape, dtype=int)) // 16) * 16 for shape in shapes.values()]  # whole 64-byte lines
     big = 4 * sum(sizes) >= 2 * _HUGE_PAGE
