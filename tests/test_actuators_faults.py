@@ -1,11 +1,14 @@
 """Each actuator fault mode against its definition (ADDSAFE S1.1-S1.3, OFC, runaway, loss of effectiveness),
-faults mixed per run in one batch, and the errors a bad fault record gives."""
+faults mixed per run in one batch, the errors a bad fault record gives, and the compiled faulty step against
+the numpy one."""
 
 import control
 import numpy as np
 import pytest
 
+from fes import kernels
 from fes.errors import FesError, Location
+from fes.systems.actuator import ServoActuator
 from fes.systems.faults import FaultError
 from test_actuators_support import AILERON, DEG, H, block, fault, servo, sine_fit
 
@@ -227,3 +230,82 @@ def test_a_fault_has_started_when_it_acts_in_some_run():
         assert inj.started(t, H) == bool(inj.active(t, H).any()), t
         assert not never.started(t, H) and not never.active(t, H).any()
     assert not inj.started(1.0, H) and inj.started(1.25, H)
+
+
+#: every fault an actuator takes, each alone and several at once in one run (the first listed replacing
+#: fault wins, the first disconnection sets the trail): type and parameters
+_EVERY_FAULT = {
+    "liquid_jam": [("fault.actuator.liquid_jam", {"bias": 2 * DEG})],
+    "solid_jam": [("fault.actuator.solid_jam", {})],
+    "solid_jam_at_position": [("fault.actuator.solid_jam", {"jam_at": "position", "position": -7 * DEG})],
+    "runaway": [("fault.actuator.runaway", {"direction": -1.0})],
+    "runaway_at_a_rate": [("fault.actuator.runaway", {"direction": 1.0, "rate": 10 * DEG})],
+    "disconnection": [("fault.actuator.disconnection", {"trail_position": -1 * DEG})],
+    "effectiveness": [("fault.actuator.effectiveness", {"effectiveness": 0.4})],
+    "ofc_liquid_sensor": [("fault.actuator.ofc_liquid", {"location": "sensor", "amplitude": DEG, "frequency": 2.0})],
+    "ofc_liquid_current": [("fault.actuator.ofc_liquid", {"location": "current", "current_amplitude": 0.002,
+                                                          "frequency": 3.0})],
+    "ofc_solid_sensor": [("fault.actuator.ofc_solid", {"location": "sensor", "amplitude": DEG, "frequency": 2.0})],
+    "ofc_solid_current": [("fault.actuator.ofc_solid", {"location": "current", "current_amplitude": 0.002,
+                                                        "frequency": 3.0})],
+    "sensor_bias": [("fault.sensor.bias.angle", {"bias": DEG})],
+    "sensor_drift": [("fault.sensor.drift.angle", {"drift": DEG, "drift_time": 1.0})],
+    "sensor_noise": [("fault.sensor.noise.angle", {"sigma": 0.5 * DEG})],
+    "sensor_oscillation": [("fault.sensor.oscillation.angle", {"amplitude": DEG, "frequency": 1.5})],
+    "sensor_stuck": [("fault.sensor.stuck", {})],
+    "several": [("fault.sensor.stuck", {}),
+                ("fault.actuator.ofc_solid", {"location": "sensor", "amplitude": DEG, "frequency": 2.0}),
+                ("fault.actuator.runaway", {"direction": -1.0}),
+                ("fault.actuator.disconnection", {"trail_position": 2 * DEG}),
+                ("fault.actuator.disconnection", {"trail_position": -3 * DEG}),
+                ("fault.actuator.effectiveness", {"effectiveness": 0.5}),
+                ("fault.sensor.noise.angle", {"sigma": 0.2 * DEG}),
+                ("fault.actuator.liquid_jam", {"bias": -DEG})],
+}
+
+
+@pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba is not installed")
+@pytest.mark.parametrize("case", list(_EVERY_FAULT))
+@pytest.mark.parametrize("variant", [{}, {"params": {"delay": 0.015}, "noise": True}], ids=["plain", "delay_noise"])
+def test_the_compiled_faulty_step_is_the_numpy_one(case, variant):
+    """A faulty actuator's compiled step (fes.kernels.servo.faulty_servo_step) gives the numpy step's bits:
+    per-run onsets and enables, every fault mode alone and mixed, with a fractional command delay and noise."""
+    n = 6
+    onsets = np.array([0.3, 0.5, 0.8, 1.1, 1.4, 1.7])
+
+    def faults():
+        return [fault(kind, "act", n=n, id=f"f{j}", onset=onsets + 0.1 * j,
+                      enable=(np.arange(n) >= j % n).astype(float), **p)
+                for j, (kind, p) in enumerate(_EVERY_FAULT[case])]
+
+    saved = kernels.mode()
+    got = {}
+    try:
+        for path in ("numpy", "numba"):
+            kernels.use(path)
+            act = block("actuator.servo", "act", {**AILERON, **variant.get("params", {})}, n=n, faults=faults())
+            assert isinstance(act, ServoActuator) and (act._faulty is not None) == (path == "numba")
+            got[path] = servo(SINE, n=n, faults=faults(), duration=3.0, **variant)[1]
+    finally:
+        kernels.use(saved)
+    for name, want in got["numpy"].items():
+        np.testing.assert_array_equal(got["numba"][name], want, err_msg=name)
+    assert np.ptp(got["numpy"]["act.surface"][1:], axis=1).min() > 0  # (every faulty run moved)
+
+
+@pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba is not installed")
+def test_the_warm_up_compiles_the_faulty_step_a_faulty_actuator_calls():
+    """``fes.kernels.servo.compile_aside`` (a campaign worker's warm-up) compiles the one version of the faulty
+    step that an actuator with faults then calls: no second one for other array types."""
+    from fes.kernels import servo as ks
+
+    saved = kernels.mode()
+    try:
+        kernels.use("numba")
+        ks.compile_aside()
+        servo(SINE, n=3, faults=[fault("fault.actuator.solid_jam", "act", n=3, onset=0.05)], duration=0.1,
+              params={"delay": 0.015})
+        servo(SINE, n=2, faults=[fault("fault.sensor.stuck", "act", n=2, onset=0.05)], duration=0.1, noise=True)
+    finally:
+        kernels.use(saved)
+    assert len(ks.faulty_servo_step.signatures) == 1

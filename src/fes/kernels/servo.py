@@ -3,8 +3,10 @@
 The numpy blocks (:class:`fes.systems.sensor.Sensor`, :class:`fes.systems.actuator.ServoActuator`) compute a
 hit as a chain of some 20 array operations and ``where`` calls; these kernels do the same arithmetic in the
 same order per run, in one call, for ``M`` blocks at once (arrays with the member index first: one block
-alone is ``M = 1``, a fused group of the 25 sensors of the aircraft ``M = 25``). Only blocks without faults
-take them (a fault's logic stays in numpy), and the noise samples come from the blocks' own streams as before.
+alone is ``M = 1``, a fused group of the 25 sensors of the aircraft ``M = 25``); the noise samples come from
+the blocks' own streams as before. Only blocks without faults take :func:`sensor_hits` and
+:func:`servo_steps`; a servo actuator with faults takes :func:`faulty_servo_step`, one block at a time (its
+faults as tables), and a faulty sensor stays on numpy.
 
 A per-run parameter is an array (M, R) with R = 1 (shared by every run, as :func:`fes.blocks._base.compact`
 makes it) or n_runs; ``_at`` picks run ``i``'s value of member ``m``.
@@ -159,3 +161,167 @@ def servo_steps(command_in, ring, k, rod, white, noise_on, rod_noise, current_ga
             rate_next[m, i] = (rn - r) / h
         for i in range(n):
             ring[m, front, i] = command_in[m, i]
+
+
+# -- a servo loop with faults -----------------------------------------------------------------------------------
+
+#: the fault codes of :func:`faulty_servo_step`, grouped as the step applies them: additive rod sensor faults
+#: (a bias or liquid jam, a drift, a noise increase, an oscillation or a liquid OFC at the sensor), the
+#: replacing ones (stuck, a solid OFC at the sensor), the current faults (runaway, liquid and solid OFC at the
+#: current), solid jams (where they are, at a position), disconnections, losses of effectiveness
+ADD_BIAS, ADD_DRIFT, ADD_NOISE, ADD_OSC = 0, 1, 2, 3
+REPLACE_STUCK, REPLACE_OSC = 4, 5
+CURRENT_RUNAWAY, CURRENT_ADD_OSC, CURRENT_OSC = 6, 7, 8
+JAM_HERE, JAM_AT = 9, 10
+DISCONNECT, LOSS = 11, 12
+_TWO_PI = 2.0 * math.pi
+
+
+@jit(inline=True)
+def _osc(par, f, i, t, onset, amp):
+    """``amplitude sin(2 pi frequency (t - onset) + phase)`` of fault ``f``, run ``i`` (the amplitude in
+    ``par[f, amp]``, frequency and phase in rows 1 and 2), as :func:`fes.systems.faults.oscillation`."""
+    return par[f, amp, i] * math.sin(_TWO_PI * par[f, 1, i] * (t - onset[f, i]) + par[f, 2, i])
+
+
+@jit
+def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, surface_rate, held, white,
+                      noise_on, loop, P, kinds, lead, onset, enabled, par, first, fault_white, additive, out,
+                      buf_next):
+    """A major step at ``t`` (s) of one servo loop with faults, per run, as the numpy step of
+    :class:`fes.systems.actuator.ServoActuator` computes it, term by term and in the same order: ``out``
+    (7, n) the surface's effective position, the rod sensor reading, the current (the outputs the state does
+    not hold), then the rod, surface and surface rate after the step and the sensor's held reading.
+
+    The command delay line is the block's buffer ``buf`` (n, L), newest first (``buf_next``: with the
+    command in front). ``loop`` (8, n) holds the loop's parameters per run: rod sensor noise, current gain,
+    current limit, the closed loop's travel per valve command, valve gain, travel limit per step, the stops;
+    ``P`` (n, 2, 2) is a disconnected surface's transition over a step. Faults, in the order the numpy step
+    lists them in each group (the replacing ones last
+    first): ``kinds`` (F,) their codes, ``lead`` (F, n) the onset less its tolerance (active from ``t >=
+    lead`` where ``enabled``), ``onset`` (F, n), ``par`` (F, 3, n) the mode's values (see
+    :class:`fes.systems.actuator._FaultTable`), ``first`` (F,) the earliest ``lead`` of a run where it is
+    enabled (the fault has started in some run: :meth:`fes.systems.faults.Injection.started`),
+    ``fault_white`` (F, n) a noise increase's draws. ``additive``: whether the rod sensor has additive
+    faults (the numpy step then adds their sum, zero where none acts)."""
+    n = rod.shape[0]
+    L = buf.shape[1]
+    F = kinds.shape[0]
+    rod_noise, current_gain, current_max, closed_step = loop[0], loop[1], loop[2], loop[3]
+    valve_gain, max_step, pmin, pmax = loop[4], loop[5], loop[6], loop[7]
+    position, sensed, current, rod_next = out[0], out[1], out[2], out[3]
+    surface_next, rate_next, held_next = out[4], out[5], out[6]
+    for i in range(n):
+        now = command_in[i]
+        # the delayed command (fes.systems.sensor.DelayLine.read) and the line after the step
+        if L == 0:
+            cmd = now
+        else:
+            w = whole[i]
+            cmd = now if w == 0 else buf[i, max(w - 1, 0)]
+            if interp:
+                nx = min(w + 1, L)
+                nxt = now if nx == 0 else buf[i, max(nx - 1, 0)]
+                cmd = cmd + frac[i] * (nxt - cmd)
+            for j in range(L - 1, 0, -1):
+                buf_next[i, j] = buf[i, j - 1]
+            buf_next[i, 0] = now
+        r = rod[i]
+        # the in-loop rod sensor: noise, the additive faults' sum, then the replacing faults
+        reading = r
+        if noise_on:
+            reading = reading + rod_noise[i] * white[i]
+        if additive:
+            total = 0.0
+            for f in range(F):
+                k = kinds[f]
+                if k > ADD_OSC or not t >= first[f] or not (enabled[f, i] and t >= lead[f, i]):
+                    continue
+                if k == ADD_BIAS:
+                    d = par[f, 0, i]
+                elif k == ADD_DRIFT:
+                    d = par[f, 0, i] * (t - onset[f, i]) / par[f, 1, i]
+                elif k == ADD_NOISE:
+                    d = par[f, 0, i] * fault_white[f, i]
+                else:
+                    d = _osc(par, f, i, t, onset, 0)
+                total += d
+            reading = reading + total
+        s = reading
+        replaced = False
+        for f in range(F):
+            k = kinds[f]
+            if k != REPLACE_STUCK and k != REPLACE_OSC:
+                continue
+            if t >= first[f] and enabled[f, i] and t >= lead[f, i]:
+                s = held[i] if k == REPLACE_STUCK else held[i] + _osc(par, f, i, t, onset, 0)
+                replaced = True
+        sensed[i] = s
+        # the servo current: the loop's demand, then the current faults
+        imax = current_max[i]
+        ms = max_step[i]
+        demand = current_gain[i] * (cmd - s)
+        current_open = False
+        for f in range(F):
+            k = kinds[f]
+            if k < CURRENT_RUNAWAY or k > CURRENT_OSC or not t >= first[f]:
+                continue
+            on = enabled[f, i] and t >= lead[f, i]
+            if k == CURRENT_RUNAWAY:
+                rate = par[f, 0, i]
+                fr = min(rate * h / ms, 1.0) if rate > 0 else 1.0
+                if on:
+                    demand = par[f, 1, i] * fr * imax
+                    current_open = True
+            elif k == CURRENT_ADD_OSC:
+                demand = demand + (_osc(par, f, i, t, onset, 0) if on else 0.0)
+            elif on:
+                demand = _osc(par, f, i, t, onset, 0)
+                current_open = True
+        current[i] = min(max(demand, -imax), imax)
+        # the rod's travel over the step (exact closed loop, h x rate open), the rate limit, jams, the stops
+        travel = (h if replaced or current_open else closed_step[i]) * valve_gain[i] * demand
+        travel = min(max(travel, -ms), ms)
+        for f in range(F):
+            k = kinds[f]
+            if (k == JAM_HERE or k == JAM_AT) and t >= first[f] and enabled[f, i] and t >= lead[f, i]:
+                to = r if k == JAM_HERE else min(max(par[f, 0, i] - r, -ms), ms) + r
+                travel = to - r
+        rn = min(max(r + travel, pmin[i]), pmax[i])
+        rod_next[i] = rn
+        # the surface: with the rod, or floating after a disconnection; its effectiveness
+        loose = False
+        trail = 0.0
+        effect = 1.0
+        for f in range(F):
+            k = kinds[f]
+            if k == DISCONNECT:
+                if not loose and enabled[f, i] and t >= lead[f, i]:
+                    trail = par[f, 0, i]
+                    loose = True
+            elif k == LOSS and enabled[f, i] and t >= lead[f, i]:
+                effect = effect * par[f, 0, i]
+        sn, vn = rn, (rn - r) / h
+        if loose:
+            x, v = surface[i] - trail, surface_rate[i]
+            fx = P[i, 0, 0] * x + P[i, 0, 1] * v + trail
+            fv = P[i, 1, 0] * x + P[i, 1, 1] * v
+            at_stop = fx <= pmin[i] or fx >= pmax[i]
+            sn = min(max(fx, pmin[i]), pmax[i])
+            vn = 0.0 if at_stop else fv
+        surface_next[i] = sn
+        rate_next[i] = vn
+        position[i] = effect * surface[i]
+        held_next[i] = held[i] if replaced else reading
+
+
+def compile_aside() -> None:
+    """Compile (or load from the cache) :func:`faulty_servo_step` on two runs and one fault, with the types
+    :class:`fes.systems.actuator._FaultTable` passes, so that the workers of a campaign do not each compile it
+    at their first faulty chunk (some 2 s; :mod:`fes.campaign.warmup`)."""
+    n = 2
+    faulty_servo_step(0.0, 0.01, np.zeros(n), np.zeros((n, 1)), np.ones(n, dtype=np.int64), np.zeros(n), False,
+                      np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), False, np.ones((8, n)),
+                      np.zeros((n, 2, 2)), np.zeros(1, dtype=np.int64), np.zeros((1, n)), np.zeros((1, n)),
+                      np.zeros((1, n), dtype=np.bool_), np.zeros((1, 3, n)), np.full(1, np.inf), np.zeros((1, n)),
+                      False, np.empty((7, n)), np.empty((n, 1)))

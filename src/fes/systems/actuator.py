@@ -64,7 +64,7 @@ from scipy.linalg import expm
 from ..blocks._base import ParameterError, compact, sample_time, scalar, text
 from ..errors import AssemblyError
 from ..graph.block import Block, BlockContext, FusedBlocks, Params, register_block
-from .faults import SIGNAL_EFFECTS, FaultMode, SignalFaults, injections, oscillation
+from .faults import ONSET_TOLERANCE, SIGNAL_EFFECTS, FaultMode, SignalFaults, injections, oscillation
 from .sensor import GRADES, DelayLine, MemberBank, StepMemo, WhiteBank, WhiteSequences, figures
 
 
@@ -145,8 +145,9 @@ class ServoActuator(Block):
 
         from .. import kernels
 
-        # the compiled step (fes.kernels.servo) for an actuator without faults
+        # the compiled step (fes.kernels.servo) for an actuator without faults, and for one with
         self._kernel = kernels.enabled() and not self._faults
+        self._faulty = _FaultTable(self) if kernels.enabled() and self._faults else None
         self._no_white = np.zeros(self.n_runs)
         self._k = _ServoBank([self]) if self._kernel else None
         self.add_input("command", unit="rad")
@@ -219,9 +220,32 @@ class ServoActuator(Block):
                   "buffer": self.line.push(buf, u["command"]), "held": sensed[0]}
         return outputs, z_next
 
+    def _step_faulty(self, t, z, u):
+        """:meth:`_step` of an actuator with faults, compiled (:func:`fes.kernels.servo.faulty_servo_step`)."""
+        n = self.n_runs
+        k = int(z["k"][0]) if n else 0
+        ft = self._faulty
+        white = self._white("rod_noise", k) if self._noise_on else self._no_white
+        for f, inj in ft.noise:  # a noise increase's draws, where it has started (as the numpy step draws them)
+            if inj.started(t, self.sample_time):
+                ft.white[f] = self._white(f"fault.{inj.record_id}", k)
+        buf = z["buffer"]
+        out = np.empty((7, n))
+        buf_next = np.empty(buf.shape) if buf.shape[1] else buf
+        ft.step(float(t), float(self.sample_time), np.ascontiguousarray(u["command"], dtype=float), buf, self.line,
+                z["rod"], z["surface"], z["surface_rate"], z["held"], white, self._noise_on, out, buf_next)
+        position, sensed, current, rod_next, surface_next, rate_next, held = out
+        outputs = {"position": position, "surface": z["surface"], "rod": z["rod"], "rod_sensed": sensed,
+                   "current": current}
+        z_next = {"k": z["k"] + 1, "rod": rod_next, "surface": surface_next, "surface_rate": rate_next,
+                  "buffer": buf_next, "held": held}
+        return outputs, z_next
+
     def _step(self, t, z, u):
         if self._kernel:
             return self._step_kernel(z, u)
+        if self._faulty is not None:
+            return self._step_faulty(t, z, u)
         n = self.n_runs
         h = self.sample_time
         k = int(z["k"][0]) if n else 0
@@ -321,8 +345,8 @@ class ServoActuator(Block):
             # call's next state serves with the final command pushed instead (on either path: the numpy step of
             # a faulty actuator costs some 60 us)
             z_next = self._memo.same_step(t, z)
-            if z_next is not None:
-                z_next = dict(z_next, buffer=self.line.push(z["buffer"], u["command"]))
+            if z_next is not None:  # (its buffer is the step's own new array, the command in front: replaced)
+                z_next["buffer"][:, 0] = u["command"]
         return z_next if z_next is not None else self._step(t, z, u)[1]
 
     def describe(self):
@@ -337,6 +361,78 @@ class ServoActuator(Block):
     @classmethod
     def fuse(cls, members):
         return FusedServos(members)
+
+
+class _FaultTable:
+    """An actuator's faults as the tables of :func:`fes.kernels.servo.faulty_servo_step`, and its parameters
+    one value per run.
+
+    The faults go in the order the numpy step applies them: the rod sensor's additive faults, its replacing
+    ones last first (the first listed wins), the current faults, the jams, the disconnections and the losses
+    of effectiveness. ``par`` (F, 3, n) holds each mode's values: a bias or liquid jam's ``bias``; a drift's
+    ``drift, drift_time``; a noise increase's ``sigma``; an oscillation's or OFC's amplitude (``amplitude``
+    at the sensor, ``current_amplitude`` at the current), ``frequency, phase``; a runaway's ``rate,
+    direction``; a jam's ``position``; a disconnection's ``trail_position``; a loss's ``effectiveness``.
+    """
+
+    def __init__(self, act: "ServoActuator"):
+        from ..kernels import servo as ks
+
+        h, n = act.sample_time, act.n_runs
+        table = []  # (injection, code, values)
+        for f in act.rod_faults.additive:
+            e = f.effect
+            if e in ("bias", "liquid_jam"):
+                table.append((f, ks.ADD_BIAS, ("bias",)))
+            elif e == "drift":
+                table.append((f, ks.ADD_DRIFT, ("drift", "drift_time")))
+            elif e == "noise":
+                table.append((f, ks.ADD_NOISE, ("sigma",)))
+            else:  # an oscillation, a liquid OFC at the sensor
+                table.append((f, ks.ADD_OSC, ("amplitude", "frequency", "phase")))
+        for f in reversed(act.rod_faults.replacing):
+            table.append((f, ks.REPLACE_STUCK, ()) if f.effect == "stuck"
+                         else (f, ks.REPLACE_OSC, ("amplitude", "frequency", "phase")))
+        for f in act._current_faults:
+            if f.effect == "runaway":
+                table.append((f, ks.CURRENT_RUNAWAY, ("rate", "direction")))
+            else:
+                code = ks.CURRENT_ADD_OSC if f.effect == "ofc_liquid" else ks.CURRENT_OSC
+                table.append((f, code, ("current_amplitude", "frequency", "phase")))
+        for f in act._jams:
+            table.append((f, ks.JAM_HERE, ()) if f.texts["jam_at"] == "onset" else (f, ks.JAM_AT, ("position",)))
+        table += [(f, ks.DISCONNECT, ("trail_position",)) for f in act._disconnections]
+        table += [(f, ks.LOSS, ("effectiveness",)) for f in act._losses]
+        F = len(table)
+        self.kinds = np.array([code for _, code, _ in table], dtype=np.int64)
+        self.onset = np.zeros((F, n))
+        self.lead = np.zeros((F, n))
+        self.enabled = np.zeros((F, n), dtype=bool)
+        self.par = np.zeros((F, 3, n))
+        self.first = np.array([f.first_time(h) for f, _, _ in table])
+        for j, (f, _, names) in enumerate(table):
+            self.onset[j] = f.onset
+            self.lead[j] = f.onset - ONSET_TOLERANCE * h  # as Injection.active computes it
+            self.enabled[j] = f.enabled
+            for r, name in enumerate(names):
+                self.par[j, r] = f[name]
+        #: the noise increases: (row, injection), and their draws of the step (rows of the others stay 0)
+        self.noise = [(j, f) for j, (f, code, _) in enumerate(table) if code == ks.ADD_NOISE]
+        self.white = np.zeros((F, n))
+        self.additive = bool(act.rod_faults.additive)
+
+        #: the loop's parameters, one value per run
+        self.loop = np.stack([np.broadcast_to(np.asarray(getattr(act, name), dtype=float), (n,)) for name in (
+            "rod_noise", "current_gain", "current_max", "_closed_step", "valve_gain", "max_step", "_pmin", "_pmax")])
+        self.P = np.ascontiguousarray(act._float, dtype=float)
+        self._kernel = ks.faulty_servo_step
+
+    def step(self, t, h, command, buf, line, rod, surface, surface_rate, held, white, noise_on, out, buf_next):
+        """One major step into ``out`` (7, n) (see :func:`fes.kernels.servo.faulty_servo_step`) and
+        ``buf_next``."""
+        self._kernel(t, h, command, buf, line.whole, line.frac, line._interp, rod, surface, surface_rate, held,
+                     white, noise_on, self.loop, self.P, self.kinds, self.lead, self.onset, self.enabled, self.par,
+                     self.first, self.white, self.additive, out, buf_next)
 
 
 class _ServoBank(MemberBank):

@@ -168,14 +168,19 @@ class Injection:
 
     def started(self, t: float, period: float) -> bool:
         """Whether the fault acts in some run at the major step ``t``: ``active(t, period).any()`` by one
-        comparison with the earliest of the runs' onsets (less tolerance) where it is enabled, found once (a
-        faulty block asks at every step, and an array operation and a reduction cost some 4 us)."""
+        comparison with :meth:`first_time` (a faulty block asks at every step, and an array operation and a
+        reduction cost some 4 us)."""
+        return t >= self.first_time(period)
+
+    def first_time(self, period: float) -> float:
+        """The earliest major step time (s) at which the fault acts in some run: the earliest onset, less its
+        tolerance, of a run where it is enabled (inf where there is none); found once per ``period``."""
         first = self._first.get(period)
         if first is None:
             lead = (self.onset - ONSET_TOLERANCE * period)[self.enabled]
             lead = lead[~np.isnan(lead)]
             first = self._first[period] = float(lead.min()) if lead.size else math.inf
-        return t >= first
+        return first
 
     def elapsed(self, t: float) -> np.ndarray:
         """Time since onset (s), per run (negative before it)."""
