@@ -6,8 +6,9 @@ the benchmark with the three reference designs, two thirds of it RCAM's step. Be
 workers fly a small copy of one chunk instead (two runs, a few steps), each compiling a share:
 
 - the first worker the whole loop, RCAM's kernels first in the pass, and holds a lock meanwhile;
-- the second the parts of RCAM's kernels that the first gets to last (:func:`fes.kernels.rcam.compile_aside`),
-  then the loop with RCAM on its numpy path (:func:`fes.kernels.held_back`), which puts the other kernels in
+- the second the parts of RCAM's kernels that the first gets to last (:func:`fes.kernels.rcam.compile_aside`)
+  and a faulty actuator's step (:func:`fes.kernels.servo.compile_aside`), then the loop with RCAM on its numpy
+  path (:func:`fes.kernels.held_back`), which puts the other kernels in
   the cache before the first worker reaches them; it then waits for the lock, and loads RCAM's step from the
   cache instead of compiling it too;
 - any other worker waits for the lock.
@@ -73,9 +74,10 @@ def warm(db, share: WarmUp) -> tuple[float, str]:
         else:
             if share.part == 1:
                 if kernels.enabled():
-                    from ..kernels.rcam import compile_aside
+                    from ..kernels import rcam, servo
 
-                    compile_aside()  # the parts of RCAM's kernels that the first share gets to last
+                    rcam.compile_aside()  # the parts of RCAM's kernels that the first share gets to last
+                    servo.compile_aside()  # a faulty actuator's step, which the small copy may not fly
                 with kernels.held_back("rcam"):
                     simulate_chunk(db, share.task)
             with _locked(share.lock, exclusive=False):
