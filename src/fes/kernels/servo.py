@@ -178,10 +178,10 @@ _TWO_PI = 2.0 * math.pi
 
 
 @jit(inline=True)
-def _osc(par, f, i, t, onset, amp):
-    """``amplitude sin(2 pi frequency (t - onset) + phase)`` of fault ``f``, run ``i`` (the amplitude in
-    ``par[f, amp]``, frequency and phase in rows 1 and 2), as :func:`fes.systems.faults.oscillation`."""
-    return par[f, amp, i] * math.sin(_TWO_PI * par[f, 1, i] * (t - onset[f, i]) + par[f, 2, i])
+def _osc(par, f, i, t, onset):
+    """``amplitude sin(2 pi frequency (t - onset) + phase)`` of fault ``f``, run ``i`` (amplitude, frequency
+    and phase in rows 0, 1 and 2 of ``par[f]``), as :func:`fes.systems.faults.oscillation`."""
+    return par[f, 0, i] * math.sin(_TWO_PI * par[f, 1, i] * (t - onset[f, i]) + par[f, 2, i])
 
 
 @jit
@@ -196,10 +196,11 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
     The command delay line is the block's buffer ``buf`` (n, L), newest first (``buf_next``: with the
     command in front). ``loop`` (8, n) holds the loop's parameters per run: rod sensor noise, current gain,
     current limit, the closed loop's travel per valve command, valve gain, travel limit per step, the stops;
-    ``P`` (n, 2, 2) is a disconnected surface's transition over a step. Faults, in the order the numpy step
-    lists them in each group (the replacing ones last
-    first): ``kinds`` (F,) their codes, ``lead`` (F, n) the onset less its tolerance (active from ``t >=
-    lead`` where ``enabled``), ``onset`` (F, n), ``par`` (F, 3, n) the mode's values (see
+    ``P`` (n, 2, 2) is a disconnected surface's transition over a step.
+
+    Faults, in the order the numpy step applies them in each group (the replacing ones last first): ``kinds``
+    (F,) their codes, ``lead`` (F, n) the onset less its tolerance (active from ``t >= lead`` where
+    ``enabled``), ``onset`` (F, n), ``par`` (F, 3, n) the mode's values (see
     :class:`fes.systems.actuator._FaultTable`), ``first`` (F,) the earliest ``lead`` of a run where it is
     enabled (the fault has started in some run: :meth:`fes.systems.faults.Injection.started`),
     ``fault_white`` (F, n) a noise increase's draws. ``additive``: whether the rod sensor has additive
@@ -244,7 +245,7 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
                 elif k == ADD_NOISE:
                     d = par[f, 0, i] * fault_white[f, i]
                 else:
-                    d = _osc(par, f, i, t, onset, 0)
+                    d = _osc(par, f, i, t, onset)
                 total += d
             reading = reading + total
         s = reading
@@ -254,7 +255,7 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
             if k != REPLACE_STUCK and k != REPLACE_OSC:
                 continue
             if t >= first[f] and enabled[f, i] and t >= lead[f, i]:
-                s = held[i] if k == REPLACE_STUCK else held[i] + _osc(par, f, i, t, onset, 0)
+                s = held[i] if k == REPLACE_STUCK else held[i] + _osc(par, f, i, t, onset)
                 replaced = True
         sensed[i] = s
         # the servo current: the loop's demand, then the current faults
@@ -274,9 +275,9 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
                     demand = par[f, 1, i] * fr * imax
                     current_open = True
             elif k == CURRENT_ADD_OSC:
-                demand = demand + (_osc(par, f, i, t, onset, 0) if on else 0.0)
+                demand = demand + (_osc(par, f, i, t, onset) if on else 0.0)
             elif on:
-                demand = _osc(par, f, i, t, onset, 0)
+                demand = _osc(par, f, i, t, onset)
                 current_open = True
         current[i] = min(max(demand, -imax), imax)
         # the rod's travel over the step (exact closed loop, h x rate open), the rate limit, jams, the stops
