@@ -8,9 +8,8 @@ workers fly a small copy of one chunk instead (two runs, a few steps), each comp
 - the first worker the whole loop, RCAM's kernels first in the pass, and holds a lock meanwhile;
 - the second the parts of RCAM's kernels that the first gets to last (:func:`fes.kernels.rcam.compile_aside`)
   and a faulty actuator's step (:func:`fes.kernels.servo.compile_aside`), then the loop with RCAM on its numpy
-  path (:func:`fes.kernels.held_back`), which puts the other kernels in
-  the cache before the first worker reaches them; it then waits for the lock, and loads RCAM's step from the
-  cache instead of compiling it too;
+  path (:func:`fes.kernels.held_back`), which puts the other kernels in the cache before the first worker
+  reaches them; it then waits for the lock, and loads RCAM's step from the cache instead of compiling it too;
 - any other worker waits for the lock.
 
 Nothing is shared but numba's cache on disk, so the results are what they would have been. With a warm
