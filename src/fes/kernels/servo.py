@@ -219,11 +219,9 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
             cmd = now
         else:
             w = whole[i]
-            cmd = now if w == 0 else buf[i, max(w - 1, 0)]
-            if interp:
-                nx = min(w + 1, L)
-                nxt = now if nx == 0 else buf[i, max(nx - 1, 0)]
-                cmd = cmd + frac[i] * (nxt - cmd)
+            cmd = now if w == 0 else buf[i, w - 1]
+            if interp:  # the sample before: at most the line's last (w + 1 <= L is at least 1 back)
+                cmd = cmd + frac[i] * (buf[i, min(w + 1, L) - 1] - cmd)
             for j in range(L - 1, 0, -1):
                 buf_next[i, j] = buf[i, j - 1]
             buf_next[i, 0] = now
