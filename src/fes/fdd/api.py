@@ -377,26 +377,17 @@ def check_outputs(out, n_runs: int, n_res: int, n_alarm: int, n_est: int, kernel
     and estimates and float64 or bool alarms in one pass (the same arrays and mask).
     """
     want = 3 if n_est else 2
-    if not isinstance(out, (tuple, list)) or len(out) != want:
-        got = f"a {type(out).__name__}" + (f" of {len(out)} items" if isinstance(out, (tuple, list)) else "")
-        return None, None, None, None, ("shape", f"step() must return {want} arrays "
-                                        f"({'residuals, alarms, estimates' if n_est else 'residuals, alarms'}), "
-                                        f"got {got}")
-    arrays = []
-    for what, v, k in zip(("residuals", "alarms", "estimates"), out, (n_res, n_alarm, n_est)):
-        a = v if isinstance(v, np.ndarray) else np.asarray(v) if isinstance(v, (list, tuple)) else None
-        if a is None:
-            return None, None, None, None, ("dtype", f"{what} must be a numpy array, got {type(v).__name__}")
-        if a.dtype.kind not in "biuf":
-            return None, None, None, None, ("dtype", f"{what} has dtype {a.dtype}, expected float (or bool)")
-        if a.shape == (n_runs,) and k == 1:
-            a = a[:, None]
-        if a.shape != (n_runs, k):
-            return None, None, None, None, ("shape", f"{what} has shape {a.shape}, expected ({n_runs}, {k})")
-        arrays.append(a)
-    if not n_est:
-        arrays.append(np.zeros((n_runs, 0)))
-    if kernel is not None and all(a.dtype is _F8 for a in arrays[::2]) and arrays[1].dtype in (_F8, _BOOL):
+    arrays = None
+    if kernel is not None and type(out) is tuple and len(out) == want:  # what designs return: checked at once
+        arrays = _plain_outputs(out, n_runs, n_res, n_alarm, n_est)
+    compiled = arrays is not None
+    if arrays is None:
+        arrays = _structured(out, want, n_runs, n_res, n_alarm, n_est)
+        if type(arrays) is tuple:  # (kind, message): the structure is wrong
+            return None, None, None, None, arrays
+        compiled = (kernel is not None and all(a.dtype is _F8 for a in arrays[::2])
+                    and arrays[1].dtype in (_F8, _BOOL))
+    if compiled:
         outs = [np.empty(a.shape) for a in arrays]
         bad = np.empty(n_runs, dtype=bool)
         if not kernel(*arrays, *outs, bad):
@@ -421,6 +412,31 @@ def check_outputs(out, n_runs: int, n_res: int, n_alarm: int, n_est: int, kernel
             col = int(np.flatnonzero(~((alarms[row] == 0) | (alarms[row] == 1)))[0])
             problem = ("alarm_value", f"alarms[{col}] is {alarms[row, col]:g}, expected 0 or 1")
     return res, alarms, est, bad, problem
+
+
+def _structured(out, want: int, n_runs: int, n_res: int, n_alarm: int, n_est: int) -> list | tuple:
+    """What a step returned as the arrays [residuals, alarms, estimates] of the declared 2-D shapes (lists
+    turned into arrays, a single column given as (n,) reshaped, no estimates as (n, 0)), or the structural
+    problem ``(kind, message)``."""
+    if not isinstance(out, (tuple, list)) or len(out) != want:
+        got = f"a {type(out).__name__}" + (f" of {len(out)} items" if isinstance(out, (tuple, list)) else "")
+        return ("shape", f"step() must return {want} arrays "
+                f"({'residuals, alarms, estimates' if n_est else 'residuals, alarms'}), got {got}")
+    arrays = []
+    for what, v, k in zip(("residuals", "alarms", "estimates"), out, (n_res, n_alarm, n_est)):
+        a = v if isinstance(v, np.ndarray) else np.asarray(v) if isinstance(v, (list, tuple)) else None
+        if a is None:
+            return ("dtype", f"{what} must be a numpy array, got {type(v).__name__}")
+        if a.dtype.kind not in "biuf":
+            return ("dtype", f"{what} has dtype {a.dtype}, expected float (or bool)")
+        if a.shape == (n_runs,) and k == 1:
+            a = a[:, None]
+        if a.shape != (n_runs, k):
+            return ("shape", f"{what} has shape {a.shape}, expected ({n_runs}, {k})")
+        arrays.append(a)
+    if not n_est:
+        arrays.append(np.zeros((n_runs, 0)))
+    return arrays
 
 
 @register_block
@@ -715,6 +731,24 @@ class DesignBlock(Block):
                  alarms=self.alarm_names, residuals=self.residual_names, estimates=self.estimate_names,
                  closed_loop=self.closed_loop, bus=self.bus.id)
         return d
+
+
+def _plain_outputs(out: tuple, n: int, n_res: int, n_alarm: int, n_est: int) -> tuple | None:
+    """A step's ``(residuals, alarms[, estimates])`` as the arrays :func:`check_outputs` gives its kernel, where
+    they are numpy arrays of the declared 2-D shapes, float64 (the alarms float64 or bool); else None."""
+    res, alarms = out[0], out[1]
+    est = out[2] if n_est else _NO_ESTIMATES.get(n)
+    if est is None:
+        est = _NO_ESTIMATES.setdefault(n, np.zeros((n, 0)))
+    if (type(res) is np.ndarray and type(alarms) is np.ndarray and type(est) is np.ndarray
+            and res.dtype is _F8 and est.dtype is _F8 and (alarms.dtype is _F8 or alarms.dtype is _BOOL)
+            and res.shape == (n, n_res) and alarms.shape == (n, n_alarm) and est.shape == (n, n_est)):
+        return res, alarms, est
+    return None
+
+
+#: (n, 0) float64 per batch size: the estimates of a design that has none (read, never written)
+_NO_ESTIMATES: dict[int, np.ndarray] = {}
 
 
 def _plain_columns(columns, n: int) -> bool:
