@@ -310,3 +310,16 @@ def test_a_group_called_with_flat_lists_gives_what_the_dict_per_member_group_giv
     for name in ("s0.y", "s1.y", "s2.y"):
         np.testing.assert_array_equal(runs[FlatScale][name], runs[Scale][name])
     np.testing.assert_allclose(runs[FlatScale]["s1.y"][0], 3.0 * (1.0 + np.arange(6) * 0.01), rtol=1e-6)
+
+
+def test_a_fused_groups_hit_count_goes_on_past_its_precomputed_views():
+    from fes.systems.sensor import _COUNTS, next_count
+
+    last = _COUNTS.shape[0] - 1
+    for k in (0, 41, last - 1, last, last + 5):
+        count = np.array([k], dtype=np.int64)
+        after = next_count(count, k)
+        assert after.dtype == np.int64 and after.shape == (1,) and int(after[0]) == k + 1
+    with pytest.raises(ValueError):  # a view of the shared counts refuses to be written into
+        next_count(np.array([3]), 3)[0] = 0
+    assert next_count(np.zeros(0, dtype=np.int64), 0).shape == (0,)  # a group of no runs

@@ -486,7 +486,7 @@ class FusedBlocks:
     input_ports: tuple[str, ...] = ()
     output_ports: tuple[str, ...] = ()
 
-    def output_flat(self, t: float, z: State, u: Sequence[np.ndarray]) -> list[np.ndarray]:
+    def output_flat(self, t: float, z: State, u: Sequence[np.ndarray]) -> Sequence[np.ndarray]:
         """:meth:`output` with flat lists (see :attr:`input_ports`)."""
         raise NotImplementedError
 

@@ -58,6 +58,8 @@ Outputs
 
 from __future__ import annotations
 
+import operator
+
 import numpy as np
 from scipy.linalg import expm
 
@@ -65,7 +67,7 @@ from ..blocks._base import ParameterError, compact, sample_time, scalar, text
 from ..errors import AssemblyError
 from ..graph.block import Block, BlockContext, FusedBlocks, Params, register_block
 from .faults import ONSET_TOLERANCE, SIGNAL_EFFECTS, FaultMode, SignalFaults, injections, oscillation
-from .sensor import GRADES, DelayLine, MemberBank, StepMemo, WhiteBank, WhiteSequences, figures
+from .sensor import GRADES, DelayLine, MemberBank, StepMemo, WhiteBank, WhiteSequences, figures, next_count
 
 
 def _accepts(mode: FaultMode) -> str | None:
@@ -512,6 +514,9 @@ class FusedServos(FusedBlocks):
         self._memo = StepMemo()
         self._command = np.empty((len(self.members), self.n_runs))
         self._command_flat = self._command.reshape(-1)  # (a view: the rows one after the other)
+        m = len(self.members)
+        #: output_ports' rows of member i out of (surfaces, rods, sensed rods, currents) one after the other
+        self._pick = operator.itemgetter(*(j for i in range(m) for j in (i, i, m + i, 2 * m + i, 3 * m + i)))
 
     def initial_discrete(self):
         zs = [b.initial_discrete() for b in self.members]
@@ -529,11 +534,9 @@ class FusedServos(FusedBlocks):
         ring = z["ring"]
         current, sensed, rod_next, rate_next = self._bank.step(self._commands(commands), ring, k, z["rod"],
                                                                self._white(k))
-        surface, rod = z["surface"], z["rod"]
-        outputs = []
-        for s, r, y, c in zip(surface, rod, sensed, current):  # output_ports' order, member by member
-            outputs += (s, s, r, y, c)
-        z_next = {"k": z["k"] + 1, "rod": rod_next, "surface": rod_next, "surface_rate": rate_next,
+        # the members' rows in output_ports' order, member by member, picked in C
+        outputs = self._pick((*z["surface"], *z["rod"], *sensed, *current))
+        z_next = {"k": next_count(z["k"], k), "rod": rod_next, "surface": rod_next, "surface_rate": rate_next,
                   "ring": ring, "held": sensed}
         return outputs, z_next
 

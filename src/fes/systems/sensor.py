@@ -499,6 +499,20 @@ class Sensor(Block):
         return FusedSensors(members)
 
 
+#: the hit counts of the first 2**17 hits as read-only (1,) views, for :func:`next_count`
+_COUNTS = np.arange(1 << 17, dtype=np.int64)
+_COUNTS.setflags(write=False)
+
+
+def next_count(count: np.ndarray, k: int) -> np.ndarray:
+    """A fused group's hit counter ``count`` ((1,) int64, or (0,) for no runs) after hit ``k``: ``count + 1``,
+    for the first hits as a view of :data:`_COUNTS` (a tenth of the time of numpy's addition on one element;
+    states are never written into)."""
+    if count.shape[0] and k + 1 < _COUNTS.shape[0]:
+        return _COUNTS[k + 1:k + 2]
+    return count + 1
+
+
 class MemberBank:
     """What a fused kernel over M blocks with a delay line and a noise stream each reads: their parameters
     stacked (:meth:`stack`), their delay lines and their noise switches."""
@@ -587,7 +601,7 @@ class FusedSensors(FusedBlocks):
         # of a row assignment each at 8 runs, a quarter less at 2,048)
         np.concatenate(values, out=self._value_flat)
         y, state = self._bank.hit(self._value, self._white(k), z["primed"], z["filter"], z["buffer"])
-        return list(y), {"k": z["k"] + 1, "primed": self._ones, **state, "held": y}
+        return list(y), {"k": next_count(z["k"], k), "primed": self._ones, **state, "held": y}
 
     def output_flat(self, t, z, u):
         out, z_next = self._hit(z, u)
