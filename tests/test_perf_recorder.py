@@ -20,17 +20,22 @@ def mode():
 
 
 @pytest.mark.parametrize("kernel_mode", ["numba", "numpy"])
-@pytest.mark.parametrize("n_log", [1, 31, 32, 70])
-def test_recorder_stores_each_sample_as_float32(mode, kernel_mode, n_log):
+@pytest.mark.parametrize("n_log", [1, 31, 32, 70, 150])
+@pytest.mark.parametrize("block", [16, 64])
+def test_recorder_stores_each_sample_as_float32(mode, kernel_mode, n_log, block, monkeypatch):
     """Scalar and vector signals, float64, float32 and bool values, a strided view, and a sample given as one
-    value for every run (broadcast, as an assignment would): the logs are the samples cast to float32."""
+    value for every run (broadcast, as an assignment would): the logs are the samples cast to float32, in
+    staged blocks of 16 samples or of 64 (a small batch's)."""
     if kernel_mode == "numba" and not kernels.HAVE_NUMBA:
         pytest.skip("numba is not installed")
     mode(kernel_mode)
+    if block == 16:
+        monkeypatch.setattr(_Recorder, "STAGE_BYTES", 0)
     n = 5
     shapes = {"a.x": (), "b.y": (3,), "c.z": (), "d.w": (2, 2)}
     rng = np.random.default_rng(1)
     rec = _Recorder(shapes, n, n_log)
+    assert rec._block == min(block, n_log)
     want = {name: np.empty((n, n_log, *shape), dtype=np.float32) for name, shape in shapes.items()}
     for j in range(n_log):
         wide = rng.normal(size=(n, 4)) * 1e3
@@ -50,6 +55,13 @@ def test_recorder_stores_each_sample_as_float32(mode, kernel_mode, n_log):
     for name, log in logs.items():
         assert log.dtype == np.float32 and log.shape == want[name].shape
         np.testing.assert_array_equal(log, want[name], err_msg=name)
+
+
+def test_the_staged_block_grows_only_while_it_stays_small():
+    per_sample = 70 * 512 * 4  # (bytes) the bench's 54 signals, 70 values a run, at 512 runs
+    assert _Recorder._block_samples(per_sample) == 48
+    assert _Recorder._block_samples(4 * per_sample) == 16  # 2,048 runs
+    assert _Recorder._block_samples(64) == 64
 
 
 def test_recorder_without_signals(mode):

@@ -654,9 +654,14 @@ class _Recorder:
     """
 
     #: samples per block: 16 float32 are a cache line of a run's log. With 2,048 runs and 54 signals the copy of
-    #: a block took 145 us a sample against 215 with 32 (the staged block, 7 MB instead of 14, stays nearer in
-    #: the caches); the same with 512 runs
+    #: a block took 145 us a sample against 215 with 32 on huge pages (the staged block, 7 MB instead of 14,
+    #: stays nearer in the caches)
     BLOCK = 16
+    #: up to 4 times as many where the staged block stays within STAGE_BYTES: on 4 KiB pages the copy costs a
+    #: TLB miss per run and signal, whatever the block (512 runs, 54 signals: 37-41 us a step with 16 samples,
+    #: 23-26 with 48, the staging no slower; 2,048 runs keep 16)
+    MAX_BLOCK = 64
+    STAGE_BYTES = 8 << 20
     _LINE = 16  # float32 per 64-byte cache line
 
     def __init__(self, shapes: Mapping[str, tuple[int, ...]], n_runs: int, n_log: int):
@@ -665,11 +670,11 @@ class _Recorder:
         self.logs = _log_arrays({name: (n_runs, n_log, *shape) for name, shape in shapes.items()})
         self._keys = [split_signal(name) for name in shapes]
         self._read = _reader(tuple(self._keys))
-        b = min(self.BLOCK, max(n_log, 1))
         sizes = [n_runs * int(np.prod(shape, dtype=int)) for shape in shapes.values()]
         self._width = int(sum(sizes))
         lines = -(-self._width // self._LINE)
         lines += 1 - lines % 2  # odd: consecutive rows start in different cache sets
+        b = min(self._block_samples(lines * self._LINE * 4), max(n_log, 1))
         self._rows = np.empty((b, lines * self._LINE), dtype=np.float32)
         #: per signal: its staging columns as (B, n_runs, *shape); and for the block copy, the columns as
         #: (B, n_runs, size), the log as (n_runs, T, size), and both as shaped
@@ -694,6 +699,13 @@ class _Recorder:
             from ..kernels.engine import stage_into
 
             self._copy = stage_into
+
+    @classmethod
+    def _block_samples(cls, row_bytes: int) -> int:
+        """Samples per staged block for rows of ``row_bytes``: BLOCK, or a multiple of it up to MAX_BLOCK that
+        keeps the block within STAGE_BYTES."""
+        fit = cls.STAGE_BYTES // max(1, cls.BLOCK * row_bytes)
+        return cls.BLOCK * max(1, min(cls.MAX_BLOCK // cls.BLOCK, fit))
 
     def record(self, sig) -> None:
         if self._fill == self._block:
