@@ -4,6 +4,7 @@ sensor's fault changes only what is seen, a rod sensor's fault moves the surface
 import numpy as np
 import pytest
 
+from fes import kernels
 from fes.errors import FesError
 from test_actuators_support import DEG, H, block, fault, run, servo, sine_fit
 
@@ -99,3 +100,75 @@ def test_monitoring_sensor_bias_changes_the_reading_not_the_motion():
 def test_a_fault_of_another_dimension_is_refused():
     with pytest.raises(FesError, match="fault.sensor.bias.speed"):
         block("sensor.speed", "sen", CUSTOM, faults=[fault("fault.sensor.bias.angle", "sen")])
+
+
+#: every fault a sensor takes, each alone and several at once (the first listed replacing fault wins)
+_EVERY_FAULT = {
+    "bias": [("fault.sensor.bias.angle", {"bias": DEG})],
+    "drift": [("fault.sensor.drift.angle", {"drift": DEG, "drift_time": 1.0})],
+    "noise": [("fault.sensor.noise.angle", {"sigma": 0.5 * DEG})],
+    "oscillation": [("fault.sensor.oscillation.angle", {"amplitude": DEG, "frequency": 1.5})],
+    "stuck": [("fault.sensor.stuck", {})],
+    "several": [("fault.sensor.stuck", {}), ("fault.sensor.noise.angle", {"sigma": 0.2 * DEG}),
+                ("fault.sensor.bias.angle", {"bias": -DEG}), ("fault.sensor.stuck", {}),
+                ("fault.sensor.oscillation.angle", {"amplitude": 0.5 * DEG, "frequency": 2.0}),
+                ("fault.sensor.drift.angle", {"drift": DEG, "drift_time": 2.0})],
+}
+
+
+@pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba is not installed")
+@pytest.mark.parametrize("case", list(_EVERY_FAULT))
+@pytest.mark.parametrize("variant", [
+    {},
+    {"params": {"delay": 0.015, "time_constant": 0.05, "quantum": 1e-4}, "noise": True, "op": {"sen.value": 0.02}},
+], ids=["plain", "delay_filter_noise_primed"])
+def test_the_compiled_faulty_hit_is_the_numpy_one(case, variant):
+    """A faulty sensor's compiled hit (fes.kernels.servo.faulty_sensor_hit, the faults' offsets and replacements
+    by numpy) gives the numpy hit's bits: per-run onsets and enables, every fault mode alone and mixed, with a
+    fractional delay, a filter, quantisation, noise and a primed start."""
+    n = 6
+    onsets = np.array([0.3, 0.5, 0.8, 1.1, 1.4, 1.7])
+
+    def faults():
+        return [fault(kind, "sen", n=n, id=f"f{j}", onset=onsets + 0.1 * j,
+                      enable=(np.arange(n) >= j % n).astype(float), **p)
+                for j, (kind, p) in enumerate(_EVERY_FAULT[case])]
+
+    saved = kernels.mode()
+    got = {}
+    try:
+        for path in ("numpy", "numba"):
+            kernels.use(path)
+            src = block(SINE["type"], "src", {k: v for k, v in SINE.items() if k != "type"}, n=n)
+            sen = block("sensor.angle", "sen", {**CUSTOM, **variant.get("params", {})}, n=n, faults=faults(),
+                        noise=variant.get("noise", False), op=variant.get("op"))
+            assert not sen._kernel and (sen._k is not None) == (path == "numba")
+            got[path] = run([src, sen], {"sen.value": "src.y"}, 3.0, ["src.y", "sen.measured"])[1]
+    finally:
+        kernels.use(saved)
+    np.testing.assert_array_equal(got["numba"]["sen.measured"], got["numpy"]["sen.measured"])
+    y, x = got["numpy"]["sen.measured"], got["numpy"]["src.y"]
+    assert np.abs(y - x)[:, -100:].max(axis=1).min() > 1e-3  # (every run's reading is off by its faults)
+
+
+@pytest.mark.skipif(not kernels.HAVE_NUMBA, reason="numba is not installed")
+def test_the_warm_up_compiles_the_faulty_hit_a_faulty_sensor_calls():
+    """``fes.kernels.servo.compile_aside`` (a campaign worker's warm-up) compiles the one version of the faulty
+    hit that a sensor with faults then calls, with or without a delay line, a filter, noise or figures per run."""
+    from fes.kernels import servo as ks
+
+    saved = kernels.mode()
+    try:
+        kernels.use("numba")
+        ks.compile_aside()
+        measure([fault("fault.sensor.stuck", "sen", onset=0.05)], duration=0.1)
+        measure([fault("fault.sensor.bias.angle", "sen", onset=0.05, bias=DEG)],
+                {"delay": 0.015, "time_constant": 0.05}, duration=0.1, noise=True)
+        n = 3
+        src = block(SINE["type"], "src", {k: v for k, v in SINE.items() if k != "type"}, n=n)
+        sen = block("sensor.angle", "sen", {**CUSTOM, "bias": np.array([0.0, 0.1, 0.2])}, n=n,
+                    faults=[fault("fault.sensor.noise.angle", "sen", n=n, onset=0.05, sigma=DEG)])
+        run([src, sen], {"sen.value": "src.y"}, 0.1, ["sen.measured"])
+    finally:
+        kernels.use(saved)
+    assert len(ks.faulty_sensor_hit.signatures) == 1

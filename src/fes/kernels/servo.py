@@ -6,7 +6,7 @@ same order per run, in one call, for ``M`` blocks at once (arrays with the membe
 alone is ``M = 1``, a fused group of the 25 sensors of the aircraft ``M = 25``); the noise samples come from
 the blocks' own streams as before. Only blocks without faults take :func:`sensor_hits` and
 :func:`servo_steps`; a servo actuator with faults takes :func:`faulty_servo_step`, one block at a time (its
-faults as tables), and a faulty sensor stays on numpy.
+faults as tables), and a sensor with faults :func:`faulty_sensor_hit` (its faults' offsets computed by numpy).
 
 A per-run parameter is an array (M, R) with R = 1 (shared by every run, as :func:`fes.blocks._base.compact`
 makes it) or n_runs; ``_at`` picks run ``i``'s value of member ``m``.
@@ -40,7 +40,7 @@ def sensor_hits(value, scale, bias, a, filtered, filtering, whole, frac, interp,
     for m in range(members):
         if length[m] > 0 or not shared:
             _sensor_member(m, value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white,
-                           noise_on, quantum, primed, filt, buf, y, filt_next, buf_next)
+                           noise_on, quantum, primed, filt, buf, white, white, False, y, filt_next, buf_next)
             continue
         # no delay line and the same figures in every run: the member's figures read once, a plain loop over
         # the runs (the arithmetic of _sensor_member, term by term)
@@ -62,16 +62,31 @@ def sensor_hits(value, scale, bias, a, filtered, filtering, whole, frac, interp,
             y[m, i] = yi
 
 
+@jit
+def faulty_sensor_hit(value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white,
+                      noise_on, quantum, primed, filt, buf, element, reading, additive, y, filt_next, buf_next):
+    """One hit of one sensor with faults (``M = 1``; see :meth:`fes.systems.sensor.Sensor._hit`): the healthy
+    hit of :func:`sensor_hits` with, where ``additive``, the offsets of the sensing element's faults
+    ``element`` (1, n) added to the sensed value before the filter and the delay line, and the noise
+    increase's ``reading`` (1, n) added to the reading before its quantisation. The replacing faults (a stuck
+    reading) act on the readings afterwards."""
+    _sensor_member(0, value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white,
+                   noise_on, quantum, primed, filt, buf, element, reading, additive, y, filt_next, buf_next)
+
+
 @jit(inline=True)
 def _sensor_member(m, value, scale, bias, a, filtered, filtering, whole, frac, interp, length, noise, white, noise_on,
-                   quantum, primed, filt, buf, y, filt_next, buf_next):
-    """:func:`sensor_hits` for member ``m`` in general: figures per run, a delay line."""
+                   quantum, primed, filt, buf, element, reading, additive, y, filt_next, buf_next):
+    """:func:`sensor_hits` for member ``m`` in general: figures per run, a delay line; where ``additive``, the
+    faults' offsets ``element[m]`` and ``reading[m]`` (:func:`faulty_sensor_hit`)."""
     n = value.shape[1]
     length_m = length[m]
     interp_m = interp[m]
     noise_m = noise_on[m]
     for i in range(n):
         mv = _at(scale, m, i) * value[m, i] + _at(bias, m, i)
+        if additive:
+            mv = mv + element[m, i]
         p = primed[m, i]
         fi = mv
         if filtering:
@@ -92,6 +107,8 @@ def _sensor_member(m, value, scale, bias, a, filtered, filtering, whole, frac, i
             buf_next[m, i, 0] = f
         if noise_m:
             yi = yi + _at(noise, m, i) * white[m, i]
+        if additive:
+            yi = yi + reading[m, i]
         qi = _at(quantum, m, i)
         if qi > 0:
             yi = qi * math.floor(yi / qi + 0.5)
@@ -316,9 +333,14 @@ def faulty_servo_step(t, h, command_in, buf, whole, frac, interp, rod, surface, 
 
 def compile_aside() -> None:
     """Compile (or load from the cache) :func:`faulty_servo_step` on two runs and one fault, with the types
-    :class:`fes.systems.actuator._FaultTable` passes, so that the workers of a campaign do not each compile it
-    at their first faulty chunk (some 2 s; :mod:`fes.campaign.warmup`)."""
+    :class:`fes.systems.actuator._FaultTable` passes, and :func:`faulty_sensor_hit` with the types
+    :meth:`fes.systems.sensor._SensorBank.faulty_hit` passes, so that the workers of a campaign do not each
+    compile them at their first faulty chunk (some 2 s; :mod:`fes.campaign.warmup`)."""
     n = 2
+    rows, flags, whole = np.zeros((1, n)), np.zeros((1, n), dtype=np.bool_), np.zeros((1, n), dtype=np.int64)
+    one, no, buf = np.zeros((1, 1)), np.zeros(1, dtype=np.bool_), np.zeros((1, n, 0))
+    faulty_sensor_hit(rows, one, one, one, flags, False, whole, rows, no, np.zeros(1, dtype=np.int64), one, rows, no,
+                      one, flags, rows, buf, rows, rows, True, np.empty((1, n)), np.empty((1, n)), buf)
     faulty_servo_step(0.0, 0.01, np.zeros(n), np.zeros((n, 1)), np.ones(n, dtype=np.int64), np.zeros(n), False,
                       np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), False, np.ones((8, n)),
                       np.zeros((n, 2, 2)), np.zeros(1, dtype=np.int64), np.zeros((1, n)), np.zeros((1, n)),

@@ -416,11 +416,12 @@ class Sensor(Block):
         )
         from .. import kernels
 
-        # the compiled hit (fes.kernels.servo) for a sensor without faults
+        # the compiled hit (fes.kernels.servo) for a sensor without faults (a fused group's member, or alone),
+        # and with faults (its faults' offsets and replacements by numpy around the compiled hit)
         self._kernel = kernels.enabled() and not self.faults
         self._ones = np.ones(ctx.n_runs, dtype=bool)
         self._no_white = np.zeros(ctx.n_runs)
-        self._k = _SensorBank([self]) if self._kernel else None
+        self._k = _SensorBank([self]) if kernels.enabled() else None
         self.add_input("value", unit=_SI[self.quantity])
         through = bool(np.any(~self._filtered & (self.line.whole == 0)))
         self.add_output("measured", unit=_SI[self.quantity], feedthrough=("value",) if through else ())
@@ -448,9 +449,33 @@ class Sensor(Block):
         return y, {"k": z["k"] + 1, "primed": self._ones, "filter": state["filter"][0], "buffer": state["buffer"][0],
                    "held": y}
 
+    def _hit_faulty_kernel(self, t, z, u):
+        """:meth:`_hit` of a sensor with faults, the hit compiled (:func:`fes.kernels.servo.faulty_sensor_hit`):
+        the same numbers, the faults' offsets drawn and computed here in the same order."""
+        n = self.n_runs
+        k = int(z["k"][0]) if n else 0
+        faults = self.faults
+        additive = bool(faults.additive)
+        # the offsets of kinds that no fault has are zeros (numpy's path adds zeros there too)
+        at_element = any(inj.effect != "noise" for inj in faults.additive)
+        element = faults.offset(t, k, n, at_element=True) if at_element else self._no_white
+        white = self._white("noise", k) if self._noise_on else self._no_white
+        at_reading = any(inj.effect == "noise" for inj in faults.additive)
+        reading = faults.offset(t, k, n, at_element=False) if at_reading else self._no_white
+        y, state = self._k.faulty_hit(u["value"][None], white[None], z["primed"][None], z["filter"][None],
+                                      z["buffer"][None], element[None], reading[None], additive)
+        y = y[0]
+        primed = z["primed"]
+        held = np.where(primed, z["held"], y)
+        out, replaced = self.faults.replace(t, y, held)
+        return out, {"k": z["k"] + 1, "primed": self._ones, "filter": state["filter"][0],
+                     "buffer": state["buffer"][0], "held": np.where(replaced, held, y)}
+
     def _hit(self, t, z, u):
         if self._kernel:
             return self._hit_kernel(z, u)
+        if self._k is not None:
+            return self._hit_faulty_kernel(t, z, u)
         n = self.n_runs
         k = int(z["k"][0]) if n else 0
         m = self.scale_factor * u["value"] + self.bias
@@ -544,10 +569,11 @@ class _SensorBank(MemberBank):
     """The parameters of M healthy sensors stacked for :func:`fes.kernels.servo.sensor_hits`, and the call."""
 
     def __init__(self, members):
-        from ..kernels.servo import sensor_hits
+        from ..kernels.servo import faulty_sensor_hit, sensor_hits
 
         super().__init__(members)
         self._sensor_hits = sensor_hits
+        self._faulty_sensor_hit = faulty_sensor_hit
         n = members[0].n_runs
         self.scale, self.bias, self.a = self.stack("scale_factor"), self.stack("bias"), self.stack("_a")
         self.noise, self.quantum = self.stack("noise"), self.stack("quantum")
@@ -557,15 +583,29 @@ class _SensorBank(MemberBank):
 
     def hit(self, value, white, primed, filt, buf):
         """Readings (M, n) and the next filter states and buffers of one hit; arguments (M, n) and (M, n, L)."""
-        y = np.empty(value.shape)
-        # without a filter (a delay line) in any member the filter states (buffers) stay as they are, unread
-        # (state arrays are never written in place, so the same array serves)
-        filt_next = np.empty(value.shape) if self.filtering else filt
-        buf_next = np.empty_like(buf) if self.delayed else buf
+        y, filt_next, buf_next = self._next(value, filt, buf)
         self._sensor_hits(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a, self.filtered,
                           self.filtering, self.whole, self.frac, self.interp, self.length, self.noise, white,
                           self.noise_on, self.quantum, primed, filt, buf, y, filt_next, buf_next)
         return y, {"filter": filt_next, "buffer": buf_next}
+
+    def faulty_hit(self, value, white, primed, filt, buf, element, reading, additive: bool):
+        """:meth:`hit` of one sensor with faults (M = 1): ``element`` and ``reading`` (1, n) the offsets of its
+        additive faults (see :func:`fes.kernels.servo.faulty_sensor_hit`), added where ``additive``."""
+        y, filt_next, buf_next = self._next(value, filt, buf)
+        self._faulty_sensor_hit(np.ascontiguousarray(value, dtype=float), self.scale, self.bias, self.a,
+                                self.filtered, self.filtering, self.whole, self.frac, self.interp, self.length,
+                                self.noise, np.ascontiguousarray(white, dtype=float), self.noise_on, self.quantum,
+                                primed, filt, buf, np.ascontiguousarray(element, dtype=float),
+                                np.ascontiguousarray(reading, dtype=float), additive, y, filt_next, buf_next)
+        return y, {"filter": filt_next, "buffer": buf_next}
+
+    def _next(self, value, filt, buf):
+        """The arrays a hit writes: readings, filter states and buffers. Without a filter (a delay line) in any
+        member the filter states (buffers) stay as they are, unread (state arrays are never written in place,
+        so the same array serves)."""
+        return (np.empty(value.shape), np.empty(value.shape) if self.filtering else filt,
+                np.empty_like(buf) if self.delayed else buf)
 
 
 class FusedSensors(FusedBlocks):
