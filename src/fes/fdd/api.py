@@ -38,6 +38,7 @@ the simulation of the aircraft and of the other designs.
 from __future__ import annotations
 
 import math
+import operator
 import re
 import time as _time
 from dataclasses import dataclass, field
@@ -514,6 +515,8 @@ class DesignBlock(Block):
         self.n_states_filter = int(design.n_states)
         self._sources = list(design.inputs)
         self._in_ports = tuple(f"in{i + 1}" for i in range(len(self._sources)))
+        #: the input dictionary's arrays in the ports' order, as a tuple (picked in C)
+        self._columns = _picker(self._in_ports)
         for port, sig in zip(self._in_ports, self._sources):
             self.add_input(port, (), self.bus[sig].unit, description=sig)
         # One feedthrough for every output, so the port-level schedule calls the design once per sample.
@@ -627,7 +630,7 @@ class DesignBlock(Block):
         res = alarms = est = None
         if not self._dead:
             uu = np.empty((n, len(self._in_ports)))
-            columns = tuple(u[p] for p in self._in_ports)
+            columns = self._columns(u)
             if self._kernels is not None and _plain_columns(columns, n):
                 self._kernels.gather_columns(columns, uu)
             else:
@@ -654,7 +657,10 @@ class DesignBlock(Block):
             res[f] = np.nan
             est[f] = np.nan
             alarms[f] = 0.0
-        return self._as_outputs({"residuals": res, "alarms": alarms, "estimates": est, "failed": self._failed})
+        out = {"residuals": res, "alarms": alarms, "failed": self._failed}
+        if self.estimate_names:
+            out["estimates"] = est
+        return out
 
     @property
     def quiet_runs(self) -> bool:
@@ -749,6 +755,14 @@ def _plain_outputs(out: tuple, n: int, n_res: int, n_alarm: int, n_est: int) -> 
 
 #: (n, 0) float64 per batch size: the estimates of a design that has none (read, never written)
 _NO_ESTIMATES: dict[int, np.ndarray] = {}
+
+
+def _picker(keys: tuple[str, ...]):
+    """``f(d) = tuple(d[k] for k in keys)``, by :func:`operator.itemgetter` where it gives a tuple (two keys or
+    more)."""
+    if len(keys) >= 2:
+        return operator.itemgetter(*keys)
+    return lambda d: tuple(d[k] for k in keys)
 
 
 def _plain_columns(columns, n: int) -> bool:
