@@ -10,7 +10,7 @@ from fes import kernels
 from fes.errors import FesError, Location
 from fes.systems.actuator import ServoActuator
 from fes.systems.faults import FaultError
-from test_actuators_support import AILERON, DEG, H, block, fault, servo, sine_fit
+from test_actuators_support import AILERON, DEG, H, block, fault, on_both_paths, servo, sine_fit, staggered
 
 ONSET = 1.0
 CONST = {"type": "source.constant", "value": 3 * DEG}
@@ -271,23 +271,14 @@ def test_the_compiled_faulty_step_is_the_numpy_one(case, variant):
     """A faulty actuator's compiled step (fes.kernels.servo.faulty_servo_step) gives the numpy step's bits:
     per-run onsets and enables, every fault mode alone and mixed, with a fractional command delay and noise."""
     n = 6
-    onsets = np.array([0.3, 0.5, 0.8, 1.1, 1.4, 1.7])
 
-    def faults():
-        return [fault(kind, "act", n=n, id=f"f{j}", onset=onsets + 0.1 * j,
-                      enable=(np.arange(n) >= j % n).astype(float), **p)
-                for j, (kind, p) in enumerate(_EVERY_FAULT[case])]
+    def fly(path):
+        act = block("actuator.servo", "act", {**AILERON, **variant.get("params", {})}, n=n,
+                    faults=staggered(_EVERY_FAULT[case], "act", n))
+        assert isinstance(act, ServoActuator) and (act._faulty is not None) == (path == "numba")
+        return servo(SINE, n=n, faults=staggered(_EVERY_FAULT[case], "act", n), duration=3.0, **variant)[1]
 
-    saved = kernels.mode()
-    got = {}
-    try:
-        for path in ("numpy", "numba"):
-            kernels.use(path)
-            act = block("actuator.servo", "act", {**AILERON, **variant.get("params", {})}, n=n, faults=faults())
-            assert isinstance(act, ServoActuator) and (act._faulty is not None) == (path == "numba")
-            got[path] = servo(SINE, n=n, faults=faults(), duration=3.0, **variant)[1]
-    finally:
-        kernels.use(saved)
+    got = on_both_paths(fly)
     for name, want in got["numpy"].items():
         np.testing.assert_array_equal(got["numba"][name], want, err_msg=name)
     assert np.ptp(got["numpy"]["act.surface"][1:], axis=1).min() > 0  # (every faulty run moved)

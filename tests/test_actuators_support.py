@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fes import kernels
 from fes.db import load
 from fes.db.model import Link, Record
 from fes.graph import Engine, Graph
@@ -51,6 +52,29 @@ def fault(type_name: str, target: str, n: int = 1, id: str | None = None, **para
     """A fault record of ``type_name`` on ``target`` as the assembly attaches it (arrays of length n per run)."""
     rec = Record(id or type_name.replace(".", "_"), type_name, "faults", links=[Link(to=target, role="target")])
     return Attachment(rec, _params(type_name, params, n))
+
+
+def staggered(specs, target: str, n: int = 6) -> list[Attachment]:
+    """Faults ``specs`` ((type, parameters) pairs) on ``target`` for ``n`` runs (at most 6), as the tests of the
+    two paths' equality take them: onsets per run, each fault 0.1 s after the one listed before it, the
+    ``j``-th enabled in the runs from ``j mod n`` on."""
+    onsets = np.array([0.3, 0.5, 0.8, 1.1, 1.4, 1.7])[:n]
+    return [fault(kind, target, n=n, id=f"f{j}", onset=onsets + 0.1 * j, enable=(np.arange(n) >= j % n).astype(float),
+                  **p)
+            for j, (kind, p) in enumerate(specs)]
+
+
+def on_both_paths(fly):
+    """``{path: fly(path)}`` on the numpy path and on the compiled one, the kernels' mode restored after."""
+    saved = kernels.mode()
+    try:
+        out = {}
+        for path in ("numpy", "numba"):
+            kernels.use(path)
+            out[path] = fly(path)
+        return out
+    finally:
+        kernels.use(saved)
 
 
 def block(type_name: str, name: str, params: dict | None = None, n: int = 1, h: float = H, faults=(),

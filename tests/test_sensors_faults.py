@@ -6,7 +6,7 @@ import pytest
 
 from fes import kernels
 from fes.errors import FesError
-from test_actuators_support import DEG, H, block, fault, run, servo, sine_fit
+from test_actuators_support import DEG, H, block, fault, on_both_paths, run, servo, sine_fit, staggered
 
 ONSET = 1.0
 SINE = {"type": "source.sine", "amplitude": 0.1, "frequency": 0.3}
@@ -127,25 +127,16 @@ def test_the_compiled_faulty_hit_is_the_numpy_one(case, variant):
     by numpy) gives the numpy hit's bits: per-run onsets and enables, every fault mode alone and mixed, with a
     fractional delay, a filter, quantisation, noise and a primed start."""
     n = 6
-    onsets = np.array([0.3, 0.5, 0.8, 1.1, 1.4, 1.7])
 
-    def faults():
-        return [fault(kind, "sen", n=n, id=f"f{j}", onset=onsets + 0.1 * j,
-                      enable=(np.arange(n) >= j % n).astype(float), **p)
-                for j, (kind, p) in enumerate(_EVERY_FAULT[case])]
+    def fly(path):
+        src = block(SINE["type"], "src", {k: v for k, v in SINE.items() if k != "type"}, n=n)
+        sen = block("sensor.angle", "sen", {**CUSTOM, **variant.get("params", {})}, n=n,
+                    faults=staggered(_EVERY_FAULT[case], "sen", n), noise=variant.get("noise", False),
+                    op=variant.get("op"))
+        assert not sen._kernel and (sen._k is not None) == (path == "numba")
+        return run([src, sen], {"sen.value": "src.y"}, 3.0, ["src.y", "sen.measured"])[1]
 
-    saved = kernels.mode()
-    got = {}
-    try:
-        for path in ("numpy", "numba"):
-            kernels.use(path)
-            src = block(SINE["type"], "src", {k: v for k, v in SINE.items() if k != "type"}, n=n)
-            sen = block("sensor.angle", "sen", {**CUSTOM, **variant.get("params", {})}, n=n, faults=faults(),
-                        noise=variant.get("noise", False), op=variant.get("op"))
-            assert not sen._kernel and (sen._k is not None) == (path == "numba")
-            got[path] = run([src, sen], {"sen.value": "src.y"}, 3.0, ["src.y", "sen.measured"])[1]
-    finally:
-        kernels.use(saved)
+    got = on_both_paths(fly)
     np.testing.assert_array_equal(got["numba"]["sen.measured"], got["numpy"]["sen.measured"])
     y, x = got["numpy"]["sen.measured"], got["numpy"]["src.y"]
     assert np.abs(y - x)[:, -100:].max(axis=1).min() > 1e-3  # (every run's reading is off by its faults)
