@@ -131,3 +131,34 @@ def test_rcam_compiled_aside_is_what_its_step_calls(tmp_path):
     out = subprocess.run([sys.executable, "-c", _ASIDE_THEN_STEP], env=env, capture_output=True, text=True,
                          timeout=600, check=True).stdout
     assert out.split() == ["1", "1"]
+
+
+@pytest.mark.skipif(not kernels.enabled(), reason="the compiled kernels are not in use")
+def test_a_process_pool_makes_its_warm_up_lock_file_only_for_shares(benchmark_chunk):
+    """One worker has nothing to share and leaves no lock file behind; two get their shares with the lock,
+    which the pool removes when it closes."""
+    import os
+
+    from fes.campaign.executors import ProcessExecutor
+
+    class Worker:  # what warm_up uses of a worker: its pipe
+        def __init__(self):
+            self.conn = self
+            self.sent = []
+
+        def send(self, share):
+            self.sent.append(share)
+
+    _, task = benchmark_chunk
+    pool = ProcessExecutor(workers=2)
+    pool._pool = [Worker()]
+    pool.warm_up(task)
+    assert pool._lock is None and pool._pool[0].sent == []
+    pool._pool = [Worker(), Worker()]
+    pool.warm_up(task)
+    lock = pool._lock
+    assert lock is not None and os.path.exists(lock)
+    assert [(w.sent[0].part, w.sent[0].lock) for w in pool._pool] == [(0, lock), (1, lock)]
+    pool._pool = []
+    pool.close()
+    assert not os.path.exists(lock)

@@ -23,7 +23,7 @@ import multiprocessing.connection
 import os
 import pickle
 import tempfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Iterable, Iterator
 
 from ..errors import FesError, UsageError
@@ -188,10 +188,12 @@ class ProcessExecutor(Executor):
     def warm_up(self, task) -> None:
         from .warmup import shares
 
-        if self._lock is None:
+        todo = shares(task, len(self._pool), None)
+        if todo and self._lock is None:  # the lock file the first share holds, made only where there are shares
             fd, self._lock = tempfile.mkstemp(prefix="fes-warm-up-", suffix=".lock")
             os.close(fd)
-        for w, share in zip(self._pool, shares(task, len(self._pool), self._lock)):
+        for w, share in zip(self._pool, todo):
+            share = replace(share, lock=self._lock)
             try:
                 w.conn.send(share)  # read after the worker's set-up, before its first chunk
             except (BrokenPipeError, OSError):

@@ -76,7 +76,7 @@ def warm(db, share: WarmUp) -> tuple[float, str]:
                     from ..kernels import rcam, servo
 
                     rcam.compile_aside()  # the parts of RCAM's kernels that the first share gets to last
-                    servo.compile_aside()  # a faulty actuator's step, which the small copy may not fly
+                    servo.compile_aside()  # a faulty actuator's step and sensor's hit, which it may not fly
                 with kernels.held_back("rcam"):
                     simulate_chunk(db, share.task)
             with _locked(share.lock, exclusive=False):
