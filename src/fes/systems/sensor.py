@@ -422,6 +422,11 @@ class Sensor(Block):
         self._ones = np.ones(ctx.n_runs, dtype=bool)
         self._no_white = np.zeros(ctx.n_runs)
         self._k = _SensorBank([self]) if kernels.enabled() else None
+        #: which offsets the faults add on that path: at the sensing element, to the reading (a noise increase);
+        #: a kind no fault has is zeros, which the numpy hit adds too
+        additive = self.faults.additive
+        self._element_offsets = any(inj.effect != "noise" for inj in additive)
+        self._reading_offsets = any(inj.effect == "noise" for inj in additive)
         self.add_input("value", unit=_SI[self.quantity])
         through = bool(np.any(~self._filtered & (self.line.whole == 0)))
         self.add_output("measured", unit=_SI[self.quantity], feedthrough=("value",) if through else ())
@@ -455,15 +460,11 @@ class Sensor(Block):
         n = self.n_runs
         k = int(z["k"][0]) if n else 0
         faults = self.faults
-        additive = bool(faults.additive)
-        # the offsets of kinds that no fault has are zeros (numpy's path adds zeros there too)
-        at_element = any(inj.effect != "noise" for inj in faults.additive)
-        element = faults.offset(t, k, n, at_element=True) if at_element else self._no_white
+        element = faults.offset(t, k, n, at_element=True) if self._element_offsets else self._no_white
         white = self._white("noise", k) if self._noise_on else self._no_white
-        at_reading = any(inj.effect == "noise" for inj in faults.additive)
-        reading = faults.offset(t, k, n, at_element=False) if at_reading else self._no_white
+        reading = faults.offset(t, k, n, at_element=False) if self._reading_offsets else self._no_white
         y, state = self._k.faulty_hit(u["value"][None], white[None], z["primed"][None], z["filter"][None],
-                                      z["buffer"][None], element[None], reading[None], additive)
+                                      z["buffer"][None], element[None], reading[None], bool(faults.additive))
         y = y[0]
         primed = z["primed"]
         held = np.where(primed, z["held"], y)
