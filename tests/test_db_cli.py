@@ -114,6 +114,25 @@ def test_show_derived_joint_and_default():
     assert d["joints"][0]["kind"] == "polygon" and len(d["joints"][0]["vertices"]) == 4
 
 
+def test_show_scenario_with_what_it_inherits():
+    """A scenario shows the values it flies with: a parameter it does not give comes from the nearest scenario
+    it extends that does (as the assembly takes it), not from the catalogue's default."""
+    from fes.db import load
+    from fes.graph.assemble import resolve_scenario
+
+    db = load()
+    d = json.loads(fes("db", "show", "sc_ail_li_liquid_jam", "--json").stdout)
+    flown = resolve_scenario(db, "sc_ail_li_liquid_jam").parameters
+    for name in ("decimation", "log", "duration"):
+        assert d["parameters"][name]["origin"] == "inherited", name
+        assert d["parameters"][name]["value"] == (flown[name] if isinstance(flown[name], str) else float(flown[name]))
+    assert db["sc_ail_li_liquid_jam"].parameters["decimation"].origin == "default" and flown["decimation"] != 1
+    assert d["parameters"]["decimation"]["from"] == "sc_base"
+    assert d["parameters"]["abstract"]["origin"] == "default"  # what the record itself is, never inherited
+    run = fes("db", "show", "sc_ail_li_liquid_jam")
+    assert re.search(r"decimation = 2\s+\[from sc_base, which it extends", run.stdout), run.stdout
+
+
 def test_show_unknown_record():
     run = fes("db", "show", "act_elevv")
     assert run.returncode == 2 and "did you mean 'act_elev'" in run.stderr and "Traceback" not in run.stderr

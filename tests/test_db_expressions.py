@@ -124,3 +124,9 @@ def test_does_not_evaluate(text, env, fragment):
     with pytest.raises(ExpressionError) as info:
         parse(text).evaluate(env)
     assert fragment in info.value.message
+
+
+def test_an_underflow_is_a_finite_value():
+    """A term that underflows rounds to zero (or a subnormal): the expression is finite and evaluates."""
+    out = parse("[x * 2, x ** 2000, exp(-800)]").evaluate({"x": np.array([0.5])})
+    assert out[0, 0] == 1.0 and out[0, 1] == 0.5**2000 == 0.0 and 0.0 <= out[0, 2] < 1e-300

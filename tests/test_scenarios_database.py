@@ -49,6 +49,15 @@ def test_the_scenarios_of_the_benchmark_are_there(db, ours):
     assert "sc_base" not in ours and is_abstract(db["sc_base"])
 
 
+def test_an_abstract_scenario_that_cannot_fly_says_why(db, capsys, tmp_path):
+    """A base that others complete (sc_base leaves the gusts to them) is refused first for what it is, with the
+    scenarios to fly instead, then for the inputs it leaves unconnected."""
+    assert main(["simulate", "sc_base", "-o", str(tmp_path / "unused.h5")]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert "'sc_base' is abstract" in err[0] and "sc_base_calm" in err[0]
+    assert any("not connected" in line for line in err[1:])
+
+
 def test_every_scenario_starts_trimmed_inside_the_envelope_with_a_requirement(db, ours):
     for sid in ours:
         d = describe_scenario(db, sid)

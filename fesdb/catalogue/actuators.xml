@@ -78,7 +78,7 @@
         <description>Servo current after saturation. It reads the command in the same step only where a
           run has a command delay under one step.</description>
       </output>
-      <role name="source">
+      <role name="source" types="reference.document">
         <description>The document the record's figures come from (a reference.document).</description>
       </role>
     </type>

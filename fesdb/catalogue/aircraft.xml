@@ -194,7 +194,7 @@
       <output name="gamma" unit="rad" feedthrough=""><description>Flight path angle over the ground.</description></output>
       <output name="track" unit="rad" feedthrough=""><description>Ground track from north.</description></output>
       <output name="ground_speed" unit="m/s" feedthrough=""/>
-      <role name="source"><description>The documents the constants come from.</description></role>
+      <role name="source" types="reference.document"><description>The documents the constants come from.</description></role>
     </type>
 
     <!-- ================================================================ wind -->
@@ -231,7 +231,7 @@
       <output name="wind" shape="3" unit="m/s" feedthrough=""><description>Steady wind, north-east-down.</description></output>
       <output name="gust" shape="3" unit="m/s" feedthrough=""><description>Turbulence plus discrete gust, body axes.</description></output>
       <output name="gust_rates" shape="3" unit="rad/s" feedthrough=""><description>Rotational turbulence p_g q_g r_g.</description></output>
-      <role name="source"/>
+      <role name="source" types="reference.document"/>
     </type>
 
     <!-- ================================================================ initial condition -->
@@ -248,7 +248,7 @@
       <parameter name="lateral" kind="text" choices="auto wings_level zero_sideslip coordinated" default="auto">
         <description>Lateral trim condition; auto: wings level when straight, coordinated (ny = 0) in a turn.</description>
       </parameter>
-      <role name="aircraft"/>
+      <role name="aircraft" types="aircraft.*" max="1"/>
     </type>
 
     <!-- ================================================================ plant grid -->
@@ -263,7 +263,7 @@
       <parameter name="mass" dimension="mass" shape="n_mass"/>
       <parameter name="xcg" shape="n_xcg"><description>CG x position, fraction of cbar.</description></parameter>
       <parameter name="gamma" dimension="angle" default="0"><description>Flight path angle of every point.</description></parameter>
-      <role name="aircraft"/>
+      <role name="aircraft" types="aircraft.*" max="1"/>
     </type>
   </catalogue>
 </fesdb>

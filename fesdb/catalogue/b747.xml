@@ -58,7 +58,7 @@
         <description>d/dt [u, w, q, theta], the plant's exact rates at the major steps (what identification
           regresses on a simulated flight).</description>
       </output>
-      <role name="source"><description>The documents the model comes from.</description></role>
+      <role name="source" types="reference.document"><description>The documents the model comes from.</description></role>
     </type>
 
     <type name="autopilot.altitude_hold">
@@ -89,7 +89,7 @@
       <output name="elevator" unit="rad" feedthrough="altitude altitude_command theta q"><description>Elevator command from trim.</description></output>
       <output name="throttle" unit="1" feedthrough="airspeed airspeed_command"><description>Throttle command from trim.</description></output>
       <output name="theta_command" unit="rad" feedthrough="altitude altitude_command"><description>The outer loop's pitch attitude command.</description></output>
-      <role name="source"><description>The documents the law comes from.</description></role>
+      <role name="source" types="reference.document"><description>The documents the law comes from.</description></role>
     </type>
 
     <type name="allocation.twin">
@@ -141,8 +141,8 @@
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Actuator fault, instrument fault, uncontrolled disturbance (Table 3), latched.</description></output>
       <output name="estimates" shape="n_est" feedthrough="in*"><description>FTFC only: allocation, 1.0 where control is on the secondary actuator (Table 4).</description></output>
       <output name="failed" feedthrough="in*"/>
-      <role name="bus"><description>The bus record listing the signals the design may read.</description></role>
-      <role name="source"><description>The document the design comes from.</description></role>
+      <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
+      <role name="source" types="reference.document"><description>The document the design comes from.</description></role>
     </type>
     <type name="identification.state_space">
       <description>An identification case of fes identify: least squares of dx/dt = A x + B u on a simulated
@@ -158,8 +158,8 @@
       </parameter>
       <parameter name="state_names" kind="text" default=""><description>Names of the states, for the output.</description></parameter>
       <parameter name="input_names" kind="text" default=""><description>Names of the inputs, for the output.</description></parameter>
-      <role name="scenario"><description>The flight to identify from (its nominal run: no noise).</description></role>
-      <role name="aircraft"><description>The aircraft record whose A and B the estimates are compared with.</description></role>
+      <role name="scenario" types="scenario"><description>The flight to identify from (its nominal run: no noise).</description></role>
+      <role name="aircraft" types="aircraft.*" max="1"><description>The aircraft record whose A and B the estimates are compared with.</description></role>
     </type>
   </catalogue>
 </fesdb>

@@ -127,14 +127,14 @@
 
     <type name="math.mux">
       <description>Scalar inputs in1 .. in{n} stacked into the vector y.</description>
-      <parameter name="n" default="2" min="1"><description>Number of inputs.</description></parameter>
+      <parameter name="n" default="2" min="1" integer="1"><description>Number of inputs.</description></parameter>
       <input name="in*" unit="any"/>
       <output name="y" unit="any" shape="n" feedthrough="in*"/>
     </type>
 
     <type name="math.demux">
       <description>The vector u split into the scalar outputs y1 .. y{n}.</description>
-      <parameter name="n" default="2" min="1"><description>Number of elements.</description></parameter>
+      <parameter name="n" default="2" min="1" integer="1"><description>Number of elements.</description></parameter>
       <input name="u" unit="any" shape="n"/>
       <output name="y*" unit="any" feedthrough="u"/>
     </type>
@@ -175,7 +175,7 @@
       <description>Set-reset latch: q becomes 1 when set > 0.5 and stays 1 until reset > 0.5; priority says
         which wins when both are active.</description>
       <parameter name="priority" kind="text" choices="reset set" default="reset"/>
-      <parameter name="initial" default="0" min="0" max="1"><description>0 or 1.</description></parameter>
+      <parameter name="initial" default="0" min="0" max="1" integer="1"><description>0 or 1.</description></parameter>
       <input name="set" unit="any"/>
       <input name="reset" unit="any"/>
       <output name="q" unit="any" feedthrough="set reset"/>

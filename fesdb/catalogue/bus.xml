@@ -16,7 +16,7 @@
         <description>The SI unit of each signal (rad, rad/s, m/s, 1, ...), separated by spaces; empty: all
           dimensionless.</description>
       </parameter>
-      <parameter name="readable" dimension="dimensionless" shape="n" min="0" max="1">
+      <parameter name="readable" dimension="dimensionless" shape="n" min="0" max="1" integer="1">
         <description>Per signal: 1 a design may read it, 0 it may not.</description>
       </parameter>
       <parameter name="sample_rate" dimension="frequency" shape="n" default="0" min="0">

@@ -12,7 +12,7 @@
         with the same uncertainties and noise. Run i of the campaign draws every random number from
         SeedSequence(seed, spawn_key=(case, stream)), so results do not depend on chunking, workers or
         order.</description>
-      <parameter name="samples" dimension="dimensionless" default="1" min="1">
+      <parameter name="samples" dimension="dimensionless" default="1" min="1" integer="1">
         <description>Monte Carlo samples per scenario (random, lhs), or repetitions per grid point (grid), each
           repetition with its own noise and draws of the dimensions that are not on the grid.</description>
       </parameter>
@@ -27,10 +27,10 @@
           dimension's support end to end: a uniform fault size on [1, 5] deg with 5 levels gives 1, 2, 3, 4,
           5 deg. Grid dimensions need bounded distributions.</description>
       </parameter>
-      <parameter name="seed" dimension="dimensionless" default="0" min="0">
+      <parameter name="seed" dimension="dimensionless" default="0" min="0" integer="1">
         <description>Campaign seed: every uncertainty draw and noise stream of every run derives from it.</description>
       </parameter>
-      <parameter name="chunk_size" dimension="dimensionless" default="25" min="1">
+      <parameter name="chunk_size" dimension="dimensionless" default="25" min="1" integer="1">
         <description>Runs per chunk of work (simulated in lock-step; model set-up is paid once per chunk).
           Fixed by the campaign, never by the number of workers; no result depends on it.</description>
       </parameter>
@@ -60,7 +60,7 @@
         <description>What the campaign is for: thresholds are tuned on a tuning campaign, scores come from an
           assessment campaign with other seeds; reported with the results.</description>
       </parameter>
-      <role name="scenario">
+      <role name="scenario" types="scenario">
         <description>A scenario the campaign runs (a scenario record); several in file order.</description>
       </role>
       <role name="design">

@@ -115,8 +115,8 @@
       <output name="bank_ref" unit="rad" feedthrough=""><description>The bank angle the laws hold.</description></output>
       <output name="pitch_ref" unit="rad" feedthrough=""><description>The pitch attitude the laws hold.</description></output>
       <output name="speed_ref" unit="m/s" feedthrough=""><description>The calibrated airspeed the auto-thrust holds.</description></output>
-      <role name="aircraft"><description>The aircraft whose operating point the laws start from.</description></role>
-      <role name="source"><description>Where the gains come from.</description></role>
+      <role name="aircraft" types="aircraft.*" max="1"><description>The aircraft whose operating point the laws start from.</description></role>
+      <role name="source" types="reference.document"><description>Where the gains come from.</description></role>
     </type>
   </catalogue>
 </fesdb>

@@ -25,7 +25,7 @@
         <description>Bias added to the rod sensor reading; the surface settles this much below the
           command.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -48,7 +48,7 @@
       <parameter name="position" dimension="angle" default="0">
         <description>Jam position, with jam_at = position; within the actuator's limits.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -68,7 +68,7 @@
       <parameter name="trail_position" dimension="angle" default="0">
         <description>Aerodynamic trail (zero hinge moment) position the free surface floats to.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -101,7 +101,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Phase of the sinusoid at onset (0: it starts from zero, without a jump).</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -134,7 +134,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Phase of the sinusoid at onset (0: it starts from zero, without a jump).</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -157,7 +157,7 @@
       <parameter name="rate" dimension="angular_rate" default="0" min="0">
         <description>Speed of the runaway (0: the rate limit of the actuator at its hydraulic supply).</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -177,7 +177,7 @@
       <parameter name="effectiveness" dimension="dimensionless" default="0.5" min="0" max="1">
         <description>Fraction of the deflection that acts (1: healthy, 0: none).</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="actuator.servo" max="1">
         <description>The actuator (an actuator.servo record) the fault acts on.</description>
       </role>
     </type>
@@ -193,7 +193,7 @@
           uncertainty (values 0 1), or a joint table over several faults' enable, to mix faulty and healthy
           runs or fault types in one batch.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.* actuator.servo" max="1">
         <description>The sensor the fault acts on (a sensor.* record). An angle sensor fault may target
           an actuator, where it acts on the in-loop rod sensor and so moves the surface.</description>
       </role>
@@ -213,7 +213,7 @@
       <parameter name="bias" dimension="angle" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angle actuator.servo" max="1">
         <description>The sensor the fault acts on (a sensor.angle record). An angle sensor fault may
           target an actuator, where it acts on the in-loop rod sensor and so moves the surface.</description>
       </role>
@@ -233,7 +233,7 @@
       <parameter name="bias" dimension="angular_rate" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angular_rate" max="1">
         <description>The sensor the fault acts on (a sensor.angular_rate record).</description>
       </role>
     </type>
@@ -252,7 +252,7 @@
       <parameter name="bias" dimension="dimensionless" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.dimensionless" max="1">
         <description>The sensor the fault acts on (a sensor.dimensionless record).</description>
       </role>
     </type>
@@ -271,7 +271,7 @@
       <parameter name="bias" dimension="speed" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.speed" max="1">
         <description>The sensor the fault acts on (a sensor.speed record).</description>
       </role>
     </type>
@@ -290,7 +290,7 @@
       <parameter name="bias" dimension="length" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.length" max="1">
         <description>The sensor the fault acts on (a sensor.length record).</description>
       </role>
     </type>
@@ -309,7 +309,7 @@
       <parameter name="bias" dimension="current" default="0">
         <description>The bias.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.current" max="1">
         <description>The sensor the fault acts on (a sensor.current record).</description>
       </role>
     </type>
@@ -331,7 +331,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angle actuator.servo" max="1">
         <description>The sensor the fault acts on (a sensor.angle record). An angle sensor fault may
           target an actuator, where it acts on the in-loop rod sensor and so moves the surface.</description>
       </role>
@@ -354,7 +354,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angular_rate" max="1">
         <description>The sensor the fault acts on (a sensor.angular_rate record).</description>
       </role>
     </type>
@@ -376,7 +376,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.dimensionless" max="1">
         <description>The sensor the fault acts on (a sensor.dimensionless record).</description>
       </role>
     </type>
@@ -398,7 +398,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.speed" max="1">
         <description>The sensor the fault acts on (a sensor.speed record).</description>
       </role>
     </type>
@@ -420,7 +420,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.length" max="1">
         <description>The sensor the fault acts on (a sensor.length record).</description>
       </role>
     </type>
@@ -442,7 +442,7 @@
       <parameter name="drift_time" dimension="time" default="1" min="0">
         <description>Time over which the bias grows by drift.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.current" max="1">
         <description>The sensor the fault acts on (a sensor.current record).</description>
       </role>
     </type>
@@ -462,7 +462,7 @@
       <parameter name="sigma" dimension="angle" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angle actuator.servo" max="1">
         <description>The sensor the fault acts on (a sensor.angle record). An angle sensor fault may
           target an actuator, where it acts on the in-loop rod sensor and so moves the surface.</description>
       </role>
@@ -483,7 +483,7 @@
       <parameter name="sigma" dimension="angular_rate" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angular_rate" max="1">
         <description>The sensor the fault acts on (a sensor.angular_rate record).</description>
       </role>
     </type>
@@ -503,7 +503,7 @@
       <parameter name="sigma" dimension="dimensionless" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.dimensionless" max="1">
         <description>The sensor the fault acts on (a sensor.dimensionless record).</description>
       </role>
     </type>
@@ -522,7 +522,7 @@
       <parameter name="sigma" dimension="speed" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.speed" max="1">
         <description>The sensor the fault acts on (a sensor.speed record).</description>
       </role>
     </type>
@@ -541,7 +541,7 @@
       <parameter name="sigma" dimension="length" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.length" max="1">
         <description>The sensor the fault acts on (a sensor.length record).</description>
       </role>
     </type>
@@ -561,7 +561,7 @@
       <parameter name="sigma" dimension="current" default="0" min="0">
         <description>Standard deviation of the noise added to the reading, one sample per sensor hit.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.current" max="1">
         <description>The sensor the fault acts on (a sensor.current record).</description>
       </role>
     </type>
@@ -586,7 +586,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angle actuator.servo" max="1">
         <description>The sensor the fault acts on (a sensor.angle record). An angle sensor fault may
           target an actuator, where it acts on the in-loop rod sensor and so moves the surface.</description>
       </role>
@@ -612,7 +612,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.angular_rate" max="1">
         <description>The sensor the fault acts on (a sensor.angular_rate record).</description>
       </role>
     </type>
@@ -637,7 +637,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.dimensionless" max="1">
         <description>The sensor the fault acts on (a sensor.dimensionless record).</description>
       </role>
     </type>
@@ -662,7 +662,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.speed" max="1">
         <description>The sensor the fault acts on (a sensor.speed record).</description>
       </role>
     </type>
@@ -687,7 +687,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.length" max="1">
         <description>The sensor the fault acts on (a sensor.length record).</description>
       </role>
     </type>
@@ -712,7 +712,7 @@
       <parameter name="phase" dimension="angle" default="0">
         <description>Its phase at onset.</description>
       </parameter>
-      <role name="target">
+      <role name="target" types="sensor.current" max="1">
         <description>The sensor the fault acts on (a sensor.current record).</description>
       </role>
     </type>

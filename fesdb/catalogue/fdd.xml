@@ -43,7 +43,7 @@
         <description>1 from the sample at which the design failed this run (raised, returned bad shapes,
           NaN), else 0; the error is recorded with the run.</description>
       </output>
-      <role name="bus">
+      <role name="bus" types="bus" max="1">
         <description>The bus record listing the signals the design may read.</description>
       </role>
     </type>
@@ -125,7 +125,7 @@
       <output name="failed" feedthrough="in*">
         <description>1 from the sample at which the design failed this run, else 0.</description>
       </output>
-      <role name="bus">
+      <role name="bus" types="bus" max="1">
         <description>The bus record listing the signals the filter may read.</description>
       </role>
     </type>

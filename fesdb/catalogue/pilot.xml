@@ -37,7 +37,7 @@
       <parameter name="start" dimension="time" min="0"/>
       <parameter name="duration" dimension="time" default="0" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"><description>0: the manoeuvre is not flown (per run).</description></parameter>
-      <role name="target"><description>The pilot that flies it.</description></role>
+      <role name="target" types="pilot" max="1"><description>The pilot that flies it.</description></role>
     </type>
     <type name="manoeuvre.stick_doublet">
       <description>A side-stick doublet: +amplitude for width, then -amplitude for width.</description>
@@ -46,7 +46,7 @@
       <parameter name="start" dimension="time" min="0"/>
       <parameter name="width" dimension="time" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
     <type name="manoeuvre.pedal_step">
       <description>A pedal step: a rudder demand from start for duration (0: to the end of the run).</description>
@@ -54,7 +54,7 @@
       <parameter name="start" dimension="time" min="0"/>
       <parameter name="duration" dimension="time" default="0" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
     <type name="manoeuvre.pedal_doublet">
       <description>A pedal doublet: +amplitude for width, then -amplitude for width.</description>
@@ -62,7 +62,7 @@
       <parameter name="start" dimension="time" min="0"/>
       <parameter name="width" dimension="time" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
     <type name="manoeuvre.speed_step">
       <description>A step of the auto-thrust's airspeed target from start for duration (0: to the end).</description>
@@ -70,7 +70,7 @@
       <parameter name="start" dimension="time" min="0"/>
       <parameter name="duration" dimension="time" default="0" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
     <type name="manoeuvre.turn">
       <description>A turn: roll to bank at start, hold it for duration, roll out wings level.</description>
@@ -81,7 +81,7 @@
         <description>Wings-level flying after the roll-out before the stick is let go.</description>
       </parameter>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
     <type name="manoeuvre.bank_to_bank">
       <description>Bank-to-bank rolls: to +bank at start, to -bank after hold, and so on for reversals rolls
@@ -92,7 +92,7 @@
       <parameter name="reversals" default="1" min="0" max="100"><description>Rolls from one side to the other.</description></parameter>
       <parameter name="settle_time" dimension="time" default="8" min="0"/>
       <parameter name="enable" default="1" min="0" max="1"/>
-      <role name="target"/>
+      <role name="target" types="pilot" max="1"/>
     </type>
   </catalogue>
 </fesdb>

@@ -21,7 +21,7 @@
       <output name="residuals" shape="n_res" feedthrough="in*"><description>Act_ail_li_tracking, act_ail_lo_tracking, act_ail_ri_tracking, act_ail_ro_tracking, act_elev_tracking, act_rud_tracking.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li, fault.act_ail_lo, fault.act_ail_ri, fault.act_ail_ro, fault.act_elev, fault.act_rud.</description></output>
       <output name="failed" feedthrough="in*"/>
-      <role name="bus"><description>The bus record listing the signals the design may read.</description></role>
+      <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>
     <type name="fdd.design.hinf_global">
       <description>The global H-infinity model-matching filter of the left inboard aileron (fes.fdd.reference.hinf; the seed paper's design): the lateral measurements and the nominal servo models of the five lateral commands into the linear filter of fesdb/designs/hinf_global.npz (tools/synthesise_hinf.py), alarm fault.act_ail_li when |f| exceeds threshold + manoeuvre_gain x m + turbulence_gain x w for confirmation_time, m the peak envelope of the aileron commands' deviation from their trim, w the RMS of the band-passed lateral load factor above its still-air level. Servo figures in the order rudder, ail li, ri, lo, ro.</description>
@@ -44,7 +44,7 @@
       <output name="residuals" shape="n_res" feedthrough="in*"><description>F_ail_li.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li.</description></output>
       <output name="failed" feedthrough="in*"/>
-      <role name="bus"><description>The bus record listing the signals the design may read.</description></role>
+      <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>
     <type name="fdd.design.kalman_cusum">
       <description>Observer residual (fes.fdd.reference.kalman): a steady-state Kalman filter on the lateral design model of fesdb/designs/lateral_model.npz, augmented with first-order turbulence and a random-walk fault of the left inboard aileron; its fault estimate divided by noise_floor + manoeuvre_gain x m + turbulence_gain x w (the activity of the global H-infinity filter's threshold) goes into a two-sided CUSUM (drift, threshold). Servo figures in the order rudder, ail li, ri, lo, ro.</description>
@@ -73,7 +73,7 @@
       <output name="residuals" shape="n_res" feedthrough="in*"><description>F_ail_li, cusum.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li.</description></output>
       <output name="failed" feedthrough="in*"/>
-      <role name="bus"><description>The bus record listing the signals the design may read.</description></role>
+      <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>
     <type name="aircraft.lti_grid">
       <description>The flight-envelope grid's linear plants as an aircraft (fes.aircraft.lti_grid), for the
@@ -120,14 +120,14 @@
       <output name="gamma" unit="rad" feedthrough=""/>
       <output name="track" unit="rad" feedthrough=""/>
       <output name="ground_speed" unit="m/s" feedthrough=""/>
-      <role name="grid"><description>The envelope grid whose plants the block runs.</description></role>
-      <role name="aircraft"><description>The aircraft the plants linearise.</description></role>
+      <role name="grid" types="analysis.envelope_grid" max="1"><description>The envelope grid whose plants the block runs.</description></role>
+      <role name="aircraft" types="aircraft.*" max="1"><description>The aircraft the plants linearise.</description></role>
     </type>
     <type name="initial.lti_grid">
       <description>Every run starts at the trim of its own plant of an aircraft.lti_grid block: the block's
         controls and outputs (the actuators and sensors start there), and the same values under the id of the
         aircraft the plants linearise, where the control laws look for the aircraft's trim.</description>
-      <role name="plants"><description>The scenario's aircraft.lti_grid block.</description></role>
+      <role name="plants" types="aircraft.lti_grid" max="1"><description>The scenario's aircraft.lti_grid block.</description></role>
     </type>
   </catalogue>
 </fesdb>

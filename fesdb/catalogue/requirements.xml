@@ -50,7 +50,7 @@
           design's disturbance class raised there, and no fault class, is the correct classification, and
           never a false alarm.</description>
       </parameter>
-      <role name="source"><description>Where the figures come from.</description></role>
+      <role name="source" types="reference.document"><description>Where the figures come from.</description></role>
     </type>
   </catalogue>
 </fesdb>

@@ -17,23 +17,23 @@
       <parameter name="log" kind="text" default="">
         <description>Signals block.port logged by default (glob patterns allowed).</description>
       </parameter>
-      <parameter name="decimation" default="1" min="1">
+      <parameter name="decimation" default="1" min="1" integer="1">
         <description>Log every Nth base step.</description>
       </parameter>
-      <parameter name="abstract" default="0" min="0" max="1">
+      <parameter name="abstract" default="0" min="0" max="1" integer="1">
         <description>1: a base that other scenarios extend, not a scenario to run (fes scenarios does not
           list it). Read from the record itself, not inherited.</description>
       </parameter>
-      <role name="member"><description>A record of the graph, or a group of them.</description></role>
-      <role name="extends"><description>The scenario this one builds on.</description></role>
-      <role name="initial"><description>The initial condition (a trim).</description></role>
-      <role name="requirement"><description>The requirement record scoring designs on this scenario.</description></role>
-      <role name="source"><description>A document the scenario comes from.</description></role>
+      <role name="member" acyclic="1"><description>A record of the graph, or a group of them.</description></role>
+      <role name="extends" types="scenario" max="1" acyclic="1"><description>The scenario this one builds on.</description></role>
+      <role name="initial" types="initial.*" max="1"><description>The initial condition (a trim).</description></role>
+      <role name="requirement" types="requirement"><description>The requirement record scoring designs on this scenario.</description></role>
+      <role name="source" types="reference.document"><description>A document the scenario comes from.</description></role>
     </type>
     <type name="group">
       <description>A named set of records (member links) that scenarios include as one member: the closed
         loop of an aircraft, its sensors, its actuators.</description>
-      <role name="member"><description>A record of the group, or another group.</description></role>
+      <role name="member" acyclic="1"><description>A record of the group, or another group.</description></role>
     </type>
   </catalogue>
 </fesdb>

@@ -13,7 +13,7 @@ import numpy as np
 from lxml import etree
 
 from ..errors import ProblemList
-from .model import ParameterSpec, PortSpec, RecordType
+from .model import ParameterSpec, PortSpec, RecordType, RoleSpec
 from .source import SourceFile
 from .units import SI_UNIT, UNITS
 
@@ -107,7 +107,12 @@ def read_catalogue(src: SourceFile, catalogue: etree._Element, types: dict[str, 
                 )
                 (rt.inputs if kind == "input" else rt.outputs)[port.name] = port
             elif kind == "role":
-                roles.append(c.get("name"))
+                role = RoleSpec(name=c.get("name"), types=tuple((c.get("types") or "").split()),
+                                most=int(c.get("max")) if c.get("max") is not None else None,
+                                acyclic=_flag(c.get("acyclic")), description=description(c),
+                                location=src.location(c))
+                roles.append(role.name)
+                rt.role_specs[role.name] = role
         rt.roles = tuple(roles)
         for out in rt.outputs.values():
             for f in out.feedthrough:
@@ -119,6 +124,17 @@ def read_catalogue(src: SourceFile, catalogue: etree._Element, types: dict[str, 
                         "port",
                     )
         types[name] = rt
+
+
+def _flag(text: str | None) -> bool:
+    """An ``xs:boolean`` attribute's value (absent: false)."""
+    return text is not None and text.strip() in ("1", "true")
+
+
+def whole(value) -> bool:
+    """Whether every element of ``value`` is a whole number (an integer parameter's values)."""
+    v = np.asarray(value, dtype=float)
+    return bool(np.all(np.isfinite(v) & (v == np.round(v))))
 
 
 def _parameter_spec(src: SourceFile, e: etree._Element, type_name: str, problems: ProblemList) -> ParameterSpec | None:
@@ -135,7 +151,7 @@ def _parameter_spec(src: SourceFile, e: etree._Element, type_name: str, problems
     spec = ParameterSpec(name=name, kind=kind, description=description(e), location=src.location(e))
     if kind in ("text", "names"):
         spec.dimension = "text"
-        for attr in ("dimension", "shape", "min", "max"):
+        for attr in ("dimension", "shape", "min", "max", "integer"):
             if e.get(attr) is not None:
                 bad(attr, f"{attr!r} applies to real parameters, not to a {kind} parameter")
         spec.choices = tuple((e.get("choices") or "").split())
@@ -151,6 +167,9 @@ def _parameter_spec(src: SourceFile, e: etree._Element, type_name: str, problems
         bad("choices", "choices apply to text parameters; a real parameter has min and max")
     spec.dimension = e.get("dimension", "dimensionless")
     spec.shape = parse_shape(e.get("shape"))
+    spec.integer = _flag(e.get("integer"))
+    if spec.integer and spec.dimension != "dimensionless":
+        bad("integer", f"an integer parameter is dimensionless (a count, a flag or an index), not {spec.dimension}")
     for attr in ("min", "max"):
         if e.get(attr) is not None:
             try:
@@ -173,6 +192,8 @@ def _parameter_spec(src: SourceFile, e: etree._Element, type_name: str, problems
             bad("default", f"default has the wrong shape: {msg}")
         elif (spec.lower is not None and np.any(value < spec.lower)) or (spec.upper is not None and np.any(value > spec.upper)):
             bad("default", f"default {default_text} is outside [{spec.lower}, {spec.upper}]", code="bounds")
+        elif spec.integer and not whole(value):
+            bad("default", f"default {default_text} is not a whole number (the parameter is an integer)")
         spec.default = value
     return spec if ok else None
 

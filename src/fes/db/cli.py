@@ -43,15 +43,15 @@ def register(subparsers) -> None:
     show.set_defaults(func=cmd_show)
 
     d = sub.add_parser("diff", help="list what changed between two database versions")
-    d.add_argument("old", metavar="OLD", help="file or folder of the old version")
-    d.add_argument("new", metavar="NEW", help="file or folder of the new version")
+    d.add_argument("old", metavar="OLD", help="the old version: a database folder (or one file of a whole database)")
+    d.add_argument("new", metavar="NEW", help="the new version, likewise")
     d.add_argument("--json", action="store_true", help="print the changes as JSON")
     d.add_argument("--exit-code", action="store_true", help="exit 1 when there are differences")
     d.set_defaults(func=cmd_diff)
 
     doc = sub.add_parser("doc", help="write an HTML reference of the schema and the record types")
     doc.add_argument("-o", "--output", required=True, metavar="DIR", help="folder to write index.html into")
-    doc.add_argument("--db", action="append", metavar="PATH", help="database whose catalogue to document (default: shipped)")
+    doc.add_argument("--db", action="append", metavar="PATH", help="database file or folder whose catalogue to document (repeatable, merged; default: the shipped database)")
     doc.set_defaults(func=cmd_doc)
 
 
@@ -94,18 +94,42 @@ def _json_value(v):
     return a.tolist()
 
 
+def _inherited(database, record) -> dict:
+    """Parameter name -> the record it comes from, for the parameters a record takes from the chain of
+    records it ``extends`` (a scenario: the nearest that gives it, where the record itself does not)."""
+    out: dict = {}
+    seen = {record.id}
+    r = record
+    while True:
+        parents = r.role_links("extends")
+        r = database.records.get(parents[0].to) if parents else None
+        if r is None or r.id in seen:
+            return out
+        seen.add(r.id)
+        for name, p in r.parameters.items():
+            # ``abstract`` says what the record itself is: it is not inherited
+            if name != "abstract" and p.origin != "default" and name not in out and name in record.parameters \
+                    and record.parameters[name].origin == "default":
+                out[name] = r
+
+
 def record_dict(database, rid: str) -> dict:
-    """A record as plain data (for ``--json``): SI values, uncertainties, joints, links with their targets."""
+    """A record as plain data (for ``--json``): SI values, uncertainties, joints, links with their targets;
+    the parameters a scenario inherits from those it extends with their values and where they come from."""
     r = database[rid]
     params = {}
-    for p in r.parameters.values():
+    inherited = _inherited(database, r)
+    for name in r.parameters:
+        p = inherited[name].parameters[name] if name in inherited else r.parameters[name]
         d = {
             "value": _json_value(p.value),
             "unit": "text" if p.is_text else SI_UNIT.get(p.dimension, "1"),
             "dimension": p.dimension,
             "written_in": p.unit,
-            "origin": p.origin,
+            "origin": "inherited" if name in inherited else p.origin,
         }
+        if name in inherited:
+            d["from"] = inherited[name].id
         if p.expr:
             d["expr"] = p.expr
         if p.lower is not None or p.upper is not None:
@@ -144,11 +168,13 @@ def cmd_show(args) -> int:
     print("parameters (SI):")
     width = max((len(n) for n in d["parameters"]), default=0)
     for name, p in d["parameters"].items():
-        param = database[args.record].parameters[name]
+        param = database[p.get("from", args.record)].parameters[name]
         value = repr(param.value) if param.is_text else format_array(param.value) + (
             "" if p["unit"] == "1" else f" {p['unit']}")
         notes = []
-        if p["origin"] != "file":
+        if p["origin"] == "inherited":
+            notes.append(f"from {p['from']}, which it extends")
+        elif p["origin"] != "file":
             notes.append(p["origin"])
         if "expr" in p:
             notes.append(f"= {p['expr']}")

@@ -182,7 +182,8 @@ class Expression:
         Returns a float64 array ``(N, *shape)``. Raises :class:`ExpressionError` if it does not evaluate
         (shapes that do not match, a math domain error, a value that is not finite).
         """
-        with np.errstate(all="raise"):
+        # an underflow rounds to zero or a subnormal, a finite value: only the other errors are refused
+        with np.errstate(all="raise", under="ignore"):
             try:
                 out = _Evaluator(env).visit(self._tree.body)
             except FloatingPointError as exc:

@@ -22,7 +22,8 @@ from lxml import etree
 
 from ..errors import DatabaseError, Location, ProblemList
 from . import distributions as dist
-from .catalogue import ANY_UNIT, children, describe_shape, description, fit_rank, local, read_catalogue, shape_matches, suggest
+from .catalogue import (ANY_UNIT, children, describe_shape, description, fit_rank, local, read_catalogue, shape_matches,
+                        suggest, whole)
 from .expressions import ExpressionError, parse
 from .model import Database, JointUncertainty, Link, Parameter, Record, RecordType, Table, Uncertainty
 from .model import SourceFile as FileInfo
@@ -330,13 +331,35 @@ class _Builder:
             return None
         p.value = np.asarray(u.to_si(value), dtype=float)
         self.check_bounds(src.location(e, "value"), where, p.value, lower, upper, unit, "the value")
+        if spec.integer:
+            self.check_whole(src.location(e, "value"), where, p.value, "the value")
         if unc is not None:
             if p.value.ndim:
                 self.add(src.location(unc), f"{where}: only a scalar parameter can be uncertain "
                          f"(this one is {describe_shape(p.value.shape)})", "uncertainty")
             else:
                 p.uncertainty = self.uncertainty(src, unc, where, unit, float(p.value), lower, upper)
+                if spec.integer and p.uncertainty is not None:
+                    self.check_whole_draws(src, unc, where, p.uncertainty)
         return p
+
+    def check_whole(self, loc: Location, where: str, value, what: str) -> bool:
+        """Report ``value`` of an integer parameter unless it is whole."""
+        if whole(value):
+            return True
+        v = np.asarray(value, dtype=float).reshape(-1)
+        first = v[~(np.isfinite(v) & (v == np.round(v)))][0]
+        self.add(loc, f"{where}: {what} ({first:g}) is not a whole number (the parameter is an integer: a count, "
+                 "a flag or an index)", "value")
+        return False
+
+    def check_whole_draws(self, src, e, where: str, unc: Uncertainty) -> None:
+        """Report an uncertainty of an integer parameter that can draw other values than whole numbers."""
+        if unc.distribution != "choice":
+            self.add(src.location(e, "distribution"), f"{where}: a {unc.distribution} uncertainty draws fractions, "
+                     "but the parameter is an integer; give a choice of whole numbers", "uncertainty")
+        else:
+            self.check_whole(src.location(e, "values"), where, unc.args["values"], "a value of the choice")
 
     def check_bounds(self, loc: Location, where: str, value, lower, upper, unit: str, what: str) -> bool:
         v = np.asarray(value, dtype=float)
@@ -569,6 +592,15 @@ class _Builder:
             if any(lo is not None or hi is not None for lo, hi in bounds):
                 bad("a normal joint has unbounded support, but its parameters have bounds", code="bounds")
             data = {"mean": np.array(nominal), "sigma": sig, "correlation": corr, "factor": factor}
+        specs = self.db.types[record.type].parameters
+        for k, p in enumerate(params):
+            if not specs[p].integer:
+                continue
+            if kind != "table":
+                bad(f"a {kind} joint draws fractions, but {p!r} is an integer; give a table of whole numbers",
+                    attr="kind", code="uncertainty")
+            elif "cases" in data and not whole(data["cases"][:, k]):
+                bad(f"{p!r} is an integer, but a case gives it a fraction", code="uncertainty")
         if not ok:
             return None
         return JointUncertainty(name, kind, tuple(f"{record.id}.{p}" for p in params), data, loc)
@@ -583,7 +615,38 @@ class _Builder:
             rt = self.db.types[record.type]
             for link in record.links:
                 self.resolve_link(record, rt, link)
+            self.count_roles(record, rt)
+        self.role_cycles()
         self.derive()
+
+    def count_roles(self, record: Record, rt: RecordType) -> None:
+        """Report the roles of ``record`` with more links than the catalogue allows."""
+        for role in rt.role_specs.values():
+            if role.most is None:
+                continue
+            links = record.role_links(role.name)
+            if len(links) > role.most:
+                self.add(links[role.most].location, f"{record.id}: {len(links)} links in the role {role.name!r}, "
+                         f"but a {rt.name} takes at most {role.most}", "role")
+
+    def role_cycles(self) -> None:
+        """Report every chain of links of an acyclic role that leads back to where it started."""
+        acyclic = {r.name for rt in self.db.types.values() for r in rt.role_specs.values() if r.acyclic}
+        for name in sorted(acyclic):
+            deps: dict[str, list[str]] = {}
+            where: dict[str, Location] = {}
+            for record in self.db.records.values():
+                spec = self.db.types[record.type].role_specs.get(name)
+                if spec is None or not spec.acyclic:
+                    continue
+                links = [lk for lk in record.role_links(name) if lk.to in self.db.records]
+                if links:
+                    deps[record.id] = [lk.to for lk in links]
+                    where[record.id] = links[0].location
+            for comp in _cycles(deps):
+                first = min(comp, key=lambda q: (where[q].file, where[q].line, where[q].column))
+                loop = _cycle_path(first, deps, set(comp))
+                self.add(where[first], f"a cycle of {name!r} links: " + " -> ".join(loop), "cycle")
 
     def resolve_link(self, record: Record, rt: RecordType, link: Link) -> None:
         target_id, field_name = link.target_record, link.target_field
@@ -598,6 +661,11 @@ class _Builder:
         if link.role is not None:
             if field_name is not None:
                 self.add(link.location, f"{what}: a role link names a whole record ({target_id!r}), not a field", "link")
+                return
+            role = rt.role_specs[link.role]
+            if not role.admits(target.type):
+                self.add(link.location, f"{what}: {target_id!r} is {_article_type(target.type)}, but the role "
+                         f"{link.role!r} of {rt.name} takes {_types_text(role.types)}", "role")
             return
         if link.port is not None:
             if field_name is None:
@@ -764,7 +832,19 @@ class _Builder:
             self.add(loc, f"{q}: {what} has the wrong shape: {msg}", "shape")
             return False
         p.value = value
-        return self.check_bounds(loc, q, value, p.lower, p.upper, SI_UNIT.get(p.dimension, "1"), f"{what} gives a value that")
+        if not self.check_bounds(loc, q, value, p.lower, p.upper, SI_UNIT.get(p.dimension, "1"),
+                                 f"{what} gives a value that"):
+            return False
+        return not spec.integer or self.check_whole(loc, q, value, f"{what} gives a value that")
+
+
+def _article_type(type_name: str) -> str:
+    return f"{'an' if type_name[0] in 'aeiou' else 'a'} {type_name}"
+
+
+def _types_text(types: tuple[str, ...]) -> str:
+    """The types a role takes, for a message: ``a scenario``, ``a sensor.* or an actuator.servo``."""
+    return " or ".join(_article_type(t) for t in types)
 
 
 def _cycles(deps: dict[str, list[str]]) -> list[list[str]]:

@@ -185,7 +185,8 @@ class ParameterSpec:
     ``kind`` is ``real`` or ``text``. For ``real``: ``dimension`` (from the unit vocabulary) and ``shape``
     (a tuple whose items are ints or names such as ``"n"`` for sizes fixed by the record). ``default`` is in
     SI (``None``: the parameter is required). ``choices`` restricts a text parameter. ``lower`` and
-    ``upper`` bound every record's value (SI; ``None``: unbounded).
+    ``upper`` bound every record's value (SI; ``None``: unbounded). ``integer``: a count, a flag or an
+    index, whose every value must be a whole number.
     """
 
     name: str
@@ -197,11 +198,35 @@ class ParameterSpec:
     description: str = ""
     lower: float | None = None
     upper: float | None = None
+    integer: bool = False
     location: Location = field(default_factory=Location)
 
     @property
     def required(self) -> bool:
         return self.default is None
+
+
+@dataclass
+class RoleSpec:
+    """A role in which a record of a type links to whole records.
+
+    ``types`` lists the record types the linked record may have (a name ending in ``*`` stands for every type
+    it begins: ``sensor.*``); empty: any. ``most`` is how many links of the role a record may hold (``None``:
+    any number). With ``acyclic``, no chain of links of the role may lead back to where it started (a scenario
+    that extends itself through others, a group that is its own member).
+    """
+
+    name: str
+    types: tuple[str, ...] = ()
+    most: int | None = None
+    acyclic: bool = False
+    description: str = ""
+    location: Location = field(default_factory=Location)
+
+    def admits(self, type_name: str) -> bool:
+        """Whether a record of type ``type_name`` may be linked in this role."""
+        return not self.types or any(type_name == t or (t.endswith("*") and type_name.startswith(t[:-1]))
+                                     for t in self.types)
 
 
 @dataclass
@@ -237,6 +262,8 @@ class RecordType:
     inputs: dict[str, PortSpec] = field(default_factory=dict)
     outputs: dict[str, PortSpec] = field(default_factory=dict)
     roles: tuple[str, ...] = ()
+    #: the roles' specifications, by name (the same names as ``roles``, in order)
+    role_specs: dict[str, RoleSpec] = field(default_factory=dict)
     location: Location = field(default_factory=Location)
 
     def input(self, name: str) -> PortSpec | None:

@@ -85,5 +85,12 @@ def validate(src: SourceFile) -> list[Problem]:
             location = src.location(element, attribute)
         else:
             location = Location(src.path, entry.line, entry.column)
-        problems.append(Problem(location, _readable(entry.message), "schema"))
-    return problems
+        problems.append((element, Problem(location, _readable(entry.message), "schema")))
+    # An attribute that fails its type also makes libxml2 say that an identity constraint on it has no value
+    # and that it has no "precomputed value": echoes of the one mistake, left out where it is reported.
+    faulty = {el for el, p in problems if not _echo(p.message)}
+    return [p for el, p in problems if not (_echo(p.message) and el is not None and el in faulty)]
+
+
+def _echo(message: str) -> bool:
+    return "identity-constraint" in message and "evaluate to a node" in message or "No precomputed value" in message

@@ -24,7 +24,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 
 from ..db.model import Database, Record
-from ..errors import AssemblyError, FesError, Location, ProblemList
+from ..errors import AssemblyError, FesError, Location, Problem, ProblemList
 from .block import Block, BlockContext, Params, block_class
 from .graph import Graph
 
@@ -117,6 +117,25 @@ def initialiser_for(type_name: str) -> Initialiser | None:
 
 
 # -- scenario resolution ----------------------------------------------------------------------------------
+
+
+def is_abstract(record: Record) -> bool:
+    """Whether a scenario record is a base for others (its own ``abstract`` parameter, never inherited)."""
+    p = record.parameters.get("abstract")
+    return p is not None and float(np.asarray(p.value)) > 0.5
+
+
+def abstract_hint(db: Database, scenario_id: str, error: AssemblyError) -> AssemblyError:
+    """``error`` (the assembly of ``scenario_id`` failed) led by what explains it where the scenario is abstract:
+    a base that other scenarios complete (an input a base leaves to them is not connected in it)."""
+    record = db.records.get(scenario_id)
+    if record is None or record.type != SCENARIO_TYPE or not is_abstract(record):
+        return error
+    below = [r.id for r in db.of_type(SCENARIO_TYPE) if any(lk.to == scenario_id for lk in r.role_links("extends"))]
+    hint = Problem(record.location, f"scenario {scenario_id!r} is abstract (abstract = 1): a base that other "
+                   "scenarios extend and complete, not one to fly" +
+                   (f"; fly one that extends it: {', '.join(below)}" if below else ""), "abstract")
+    return AssemblyError([hint, *error.problems])
 
 
 def resolve_scenario(db: Database, scenario_id: str) -> Scenario:

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..db.cli import add_db_option
-from ..errors import FesError, UsageError
+from ..errors import AssemblyError, FesError, UsageError
 
 
 def register(sub) -> None:
@@ -39,7 +39,7 @@ def _simulate(args) -> int:
     import numpy as np
 
     from ..db import load
-    from .assemble import assemble
+    from .assemble import abstract_hint, assemble
     from .engine import Engine
     from .io import write_simulation
 
@@ -48,7 +48,10 @@ def _simulate(args) -> int:
     if runs is not None and runs < 1:
         raise UsageError("--runs must be at least 1")
     nominal = runs is None
-    asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
+    try:
+        asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
+    except AssemblyError as exc:
+        raise abstract_hint(db, args.scenario, exc) from None
     sc = asm.scenario
     duration = sc.duration if args.duration is None else args.duration
     if not duration > 0:

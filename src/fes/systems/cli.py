@@ -8,6 +8,7 @@ import numpy as np
 
 from ..db.cli import add_db_option
 from ..errors import UsageError
+from ..graph.assemble import is_abstract
 
 _DEG = 180.0 / np.pi
 
@@ -21,12 +22,6 @@ def register(sub) -> None:
     add_db_option(p)
     p.add_argument("--json", action="store_true", help="print the list as JSON")
     p.set_defaults(func=_scenarios)
-
-
-def is_abstract(record) -> bool:
-    """Whether a scenario record is a base for others (its own ``abstract`` parameter, never inherited)."""
-    p = record.parameters.get("abstract")
-    return p is not None and float(np.asarray(p.value)) > 0.5
 
 
 def scenario_ids(db) -> list[str]:

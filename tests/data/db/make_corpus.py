@@ -367,6 +367,10 @@ CASES: dict[str, tuple[list[str], str]] = {
     {S}@@
       <parameter name="time_constant" value="0.1" unit="s"/>
     </record>"""),
+    "schema_id_not_an_identifier": (["attribute 'id': The value 's.1' is not accepted by the pattern"], """
+    <record id="s.1" type="t.servo">@@
+      <parameter name="time_constant" value="0.1" unit="s"/>
+    </record>"""),
     "schema_bad_distribution": (["'gaussian' is not one of: uniform, normal, truncnormal, lognormal, choice"], f"""
     {S}
       <parameter name="time_constant" value="0.1" unit="s">
@@ -390,7 +394,98 @@ CASES: dict[str, tuple[list[str], str]] = {
 }
 
 # whole documents: (fragments, text with {catalogue})
+# a type with an integer parameter and typed, counted, acyclic roles, for the documents below
+COUNTED = """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
+  <catalogue>
+    <type name="t.servo"/>
+    <type name="t.case">
+      <parameter name="count" default="1" min="0" integer="1"/>
+      <parameter name="level" default="0"/>
+      <role name="base" types="t.case" max="1" acyclic="1"/>
+      <role name="servo" types="t.servo t.other.*"/>
+    </type>
+  </catalogue>
+  <table name="t">
+"""
+END = """
+  </table>
+</fesdb>
+"""
+
 DOCUMENTS: dict[str, tuple[list[str], str]] = {
+    "integer_value_a_fraction": (["c1.count: the value (2.5) is not a whole number"], COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="count" value="2.5"/>@@
+    </record>""" + END),
+    "integer_uncertainty_draws_fractions": (["c1.count: a uniform uncertainty draws fractions"], COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="count" value="1">
+        <uncertainty distribution="uniform" low="0" high="2"/>@@
+      </parameter>
+    </record>""" + END),
+    "integer_choice_of_a_fraction": (["c1.count: a value of the choice (1.5) is not a whole number"], COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="count" value="1">
+        <uncertainty distribution="choice" values="1 1.5 2"/>@@
+      </parameter>
+    </record>""" + END),
+    "integer_derived_a_fraction": (["c1.count: expression 'level / 2' gives a value that (0.5) is not a whole number"],
+                                   COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="level" value="1"/>
+      <parameter name="count" expr="level / 2"/>@@
+    </record>""" + END),
+    "integer_in_a_table_joint": (["'count' is an integer, but a case gives it a fraction"], COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="count" value="1"/>
+      <parameter name="level" value="0"/>
+      <joint name="cases" kind="table" parameters="count level" units="1 1">@@
+        <row>1 0</row>
+        <row>2.5 1</row>
+      </joint>
+    </record>""" + END),
+    "role_link_to_the_wrong_type": (["c1: link 'servo' to 'c2': 'c2' is a t.case, but the role 'servo' of t.case takes "
+                                     "a t.servo or a t.other.*"], COUNTED + """
+    <record id="c1" type="t.case">
+      <link role="servo" to="c2"/>@@
+    </record>
+    <record id="c2" type="t.case"/>""" + END),
+    "role_links_too_many": (["c1: 2 links in the role 'base', but a t.case takes at most 1"], COUNTED + """
+    <record id="c1" type="t.case">
+      <link role="base" to="c2"/>
+      <link role="base" to="c3"/>@@
+    </record>
+    <record id="c2" type="t.case"/>
+    <record id="c3" type="t.case"/>""" + END),
+    "role_links_in_a_cycle": (["a cycle of 'base' links: c1 -> c2 -> c3 -> c1"], COUNTED + """
+    <record id="c1" type="t.case">
+      <link role="base" to="c2"/>@@
+    </record>
+    <record id="c2" type="t.case">
+      <link role="base" to="c3"/>
+    </record>
+    <record id="c3" type="t.case">
+      <link role="base" to="c1"/>
+    </record>""" + END),
+    "catalogue_integer_default_a_fraction": (["t.bad.n: default 0.5 is not a whole number"], """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
+  <catalogue>
+    <type name="t.bad">
+      <parameter name="n" default="0.5" integer="1"/>@@
+    </type>
+  </catalogue>
+</fesdb>
+"""),
+    "catalogue_integer_with_a_dimension": (["an integer parameter is dimensionless"], """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
+  <catalogue>
+    <type name="t.bad">
+      <parameter name="n" dimension="time" default="1" integer="1"/>@@
+    </type>
+  </catalogue>
+</fesdb>
+"""),
     "wrong_root": (["root element is <database>"], """<?xml version="1.0" encoding="UTF-8"?>
 <database xmlns="urn:fes:fesdb:1" format="1.0" revision="x">@@
 </database>

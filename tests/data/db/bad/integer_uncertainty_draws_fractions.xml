@@ -1,0 +1,21 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- expect 17: c1.count: a uniform uncertainty draws fractions -->
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
+  <catalogue>
+    <type name="t.servo"/>
+    <type name="t.case">
+      <parameter name="count" default="1" min="0" integer="1"/>
+      <parameter name="level" default="0"/>
+      <role name="base" types="t.case" max="1" acyclic="1"/>
+      <role name="servo" types="t.servo t.other.*"/>
+    </type>
+  </catalogue>
+  <table name="t">
+
+    <record id="c1" type="t.case">
+      <parameter name="count" value="1">
+        <uncertainty distribution="uniform" low="0" high="2"/>
+      </parameter>
+    </record>
+  </table>
+</fesdb>
