@@ -30,7 +30,24 @@ def test_benchmark_writes_the_four_files_and_reuses_them(tmp_path, capsys):
     assert (out / "results.h5").stat().st_mtime_ns == mtime          # not simulated again
     # other designs are another campaign: refused with a clear message, the old results kept
     assert main(["benchmark", *CLI_DB, "--serial", "--design", "det", "-o", str(out)]) == 2
-    assert "holds another campaign's results" in capsys.readouterr().err
+    assert "holds the results of another campaign, other designs" in capsys.readouterr().err
+
+
+def test_benchmark_says_which_designs_failed_and_does_not_rank_them_clean(tmp_path, capsys):
+    """A design that fails in its runs is named with its first failure, and ranks after the clean ones (its
+    failed runs are not scored, so silence in them is no merit)."""
+    import campaign_support
+
+    out = tmp_path / "faults"
+    assert main(["benchmark", *campaign_support.CLI_DB, "--serial", "--campaign", "toy_faults", "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "design det_fail failed in 9 of its 9 runs, which are not scored; the first:" in captured.err
+    assert "deliberate failure" in captured.err and "design det_nan failed in 1 of its 9 runs" in captured.err
+    board = json.loads((out / "fom.json").read_text())["leaderboard"]
+    assert board[0]["design"] == "det" and board[0]["clean"]
+    failed = {e["design"]: e["failed_runs"] for e in board}
+    assert failed["det"] == 0 and failed["det_fail"] > 0 and failed["det_nan"] > 0
+    assert not any(e["clean"] for e in board[1:])
 
 
 def test_benchmark_with_chosen_designs_and_campaign(tmp_path, capsys):
@@ -46,6 +63,7 @@ def test_benchmark_with_chosen_designs_and_campaign(tmp_path, capsys):
     (["--campaign", "nope"], "no campaign 'nope'"),
     (["--design", "nope"], "no design record 'nope'"),
     (["--workers", "0"], "--workers must be at least 1"),
+    (["--compare"], "--compare scores the --design ones beside the campaign's own: give --design"),
 ])
 def test_benchmark_usage_errors(tmp_path, capsys, args, message):
     assert main(["benchmark", *CLI_DB, *args, "-o", str(tmp_path / "x")]) == 2

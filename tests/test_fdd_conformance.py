@@ -119,8 +119,10 @@ def test_cli_checks_a_statespace_record(capsys):
 def test_cli_set_overrides_and_is_checked(capsys):
     code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--duration", "1",
                  "--set", "confirmation_time=2 deg"])
-    out = capsys.readouterr().out
-    assert code == 1 and "setting 'confirmation_time' is given as angle" in out
+    err = capsys.readouterr().err
+    # the command line's mistake, not the design's: exit 2, before any check
+    assert code == 2 and "--set confirmation_time: design 'tracking_monitor' declares it in s (time)" in err
+    assert "the value given is angle" in err
 
 
 def test_cli_simulates_a_scenario(capsys):
@@ -162,3 +164,31 @@ def test_cli_usage_errors_exit_2(argv, message, capsys):
 def test_cli_without_a_bus_in_the_database_is_a_usage_error(capsys):
     code = main(["check-design", f"{DESIGNS}:TrackingMonitor", "--db", str(CATALOGUE)])
     assert code == 2 and "no bus record" in capsys.readouterr().err
+
+
+def test_alarm_classes_against_the_database():
+    """A class on a record no fault can target fails (a typo isolates nothing); a word that names no fault mode
+    is noted; the shipped database's actuators and fault words pass."""
+    from fes.db import load
+    from fes.fdd.conformance import INFO, PASS, alarm_vocabulary
+
+    shipped = load()
+    words, targets = alarm_vocabulary(shipped)
+    assert {"jam", "solid_jam", "runaway", "bias", "any", "fault", "disturbance"} <= words
+    assert {"act_ail_li", "act_rud", "sen_p"} <= targets
+    bus = Bus.from_record(shipped["bus"])
+
+    def status(alarm):
+        class Monitor(D.TrackingMonitor):
+            inputs = ("act_ail_li.position", "act_ail_li.rod_sensed")
+            alarms = (alarm,)
+
+        report = check_design(Subject("m", Monitor, bus, alarm_words=words, alarm_targets=targets), n_runs=2,
+                              duration=0.5)
+        return next(c for c in report.checks if c.name == "alarm classes")
+
+    assert status("jam.act_ail_li").status == PASS
+    typo = status("jam.act_ail_lj")
+    assert typo.status == FAIL and "no record 'act_ail_lj'" in typo.detail and "act_ail_li" in typo.detail
+    odd = status("jma.act_ail_li")
+    assert odd.status == INFO and "'jma' names no fault mode" in odd.detail

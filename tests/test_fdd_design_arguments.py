@@ -61,3 +61,23 @@ def test_campaign_run_with_a_design_file_beside_the_campaigns_design(tmp_path, c
         status = set(f["run_designs/status"].asstr()[()])
     # the campaign's own design and the one given as a class, both scored on the same runs
     assert names == ["tracking_monitor", "tracking_monitor"] and status == {"ok"}
+
+
+def test_a_campaign_is_not_completed_with_an_edited_design(tmp_path, capsys):
+    """A design's results belong to its version: once its file is edited, the campaign's results are another
+    campaign's (refused with a message, the results kept), not silently completed or reused."""
+    import shutil
+
+    design = tmp_path / "mine.py"
+    shutil.copy(DESIGNS_PY, design)
+    out = tmp_path / "r.h5"
+    args = ["campaign", "run", "c_fixture", "--db", str(CATALOGUE), "--db", str(FIXTURE),
+            "--db", str(campaign_file(tmp_path)), "--serial", "--quiet", "--design", f"{design}:TrackingMonitor",
+            "-o", str(out)]
+    assert main(args) == 0, capsys.readouterr().err
+    kept = out.read_bytes()
+    assert main([*args, "--resume"]) == 0 and out.read_bytes() == kept  # the same design: complete already
+    design.write_text(design.read_text() + "\n# the next version\n")
+    assert main([*args, "--resume"]) == 2
+    assert "other versions of its designs" in capsys.readouterr().err
+    assert out.read_bytes() == kept

@@ -75,8 +75,10 @@ def test_leaderboard_order_of_criteria():
                 "states": states, "time_per_step_per_run_s": tps, "fault_scenarios_addressed": addressed}
 
     board = leaderboard([e("fast_but_missed", missed=1, t=0.1), e("slow_clean", t=9.0), e("big", t=1.0, states=20),
+                         {**e("failed_once", t=0.1), "failed_runs": 1}, {**e("failed_twice", t=0.1), "failed_runs": 2},
                          e("small", t=1.0, states=2), e("unknown_cost", t=1.0, states=None),
                          e("timed", t=1.0, states=2, tps=1e-6), e("fa2", fa=2, t=0.1), e("fa1", fa=1, t=5.0)])
     # clean first (then by detection time, then states, then time per step), then by number of violations
-    assert [x["design"] for x in board] == ["timed", "small", "big", "unknown_cost", "slow_clean",
-                                            "fast_but_missed", "fa1", "fa2"]
+    # (a run in which the design failed counts as one violation: it was not scored, so it cannot be clean)
+    assert [x["design"] for x in board] == ["timed", "small", "big", "unknown_cost", "slow_clean", "failed_once",
+                                            "fast_but_missed", "fa1", "fa2", "failed_twice"]

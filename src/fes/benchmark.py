@@ -89,6 +89,8 @@ def _benchmark(args) -> int:
     else:
         cid, why = default_campaign(db)
     spec = CampaignSpec.from_db(db, cid)
+    if args.compare and not args.design:
+        raise UsageError("--compare scores the --design ones beside the campaign's own: give --design")
     if args.design:
         designs = designs_from_arguments(db, args.design, bus=args.bus, like=spec.designs)
         if args.compare:
@@ -115,7 +117,8 @@ def _benchmark(args) -> int:
         return 130
     except UsageError as exc:
         if resume and "other settings" in str(exc):
-            raise UsageError(f"{results} holds another campaign's results; choose another -o DIR or remove it") from None
+            raise UsageError(f"{results} holds the results of another campaign, other designs, or a design whose "
+                             "code or filter file has changed since; choose another -o DIR or remove it") from None
         raise
     say(summary.line())
     say("fes benchmark: scoring and writing the report ...")
@@ -125,9 +128,30 @@ def _benchmark(args) -> int:
         board = a.document["leaderboard"]
         best = board[0] if board else None
         print(f"{results}\n{files.fom_json}\n{files.html}\n{files.pdf}")
+        for line in design_failures(a):
+            print(line, file=sys.stderr)
         if best is not None:
             record = ("no missed detection, no false alarm" if best["clean"] else
-                      f"{best['missed']} missed detection(s), {best['false_alarm_runs']} false-alarm run(s)")
+                      f"{best['missed']} missed detection(s), {best['false_alarm_runs']} false-alarm run(s)"
+                      + (f", {best['failed_runs']} failed run(s)" if best.get("failed_runs") else ""))
             print(f"best design: {best['design']} ({record}), {len(board)} design(s) ranked; "
                   f"{time.perf_counter() - t0:.0f} s in all; open {files.html}")
     return 0
+
+
+def design_failures(a) -> list[str]:
+    """A line for each design that failed in some of its runs (those runs are not scored, so its figures are of
+    the others): how many, and the first failure's message."""
+    import numpy as np
+
+    res = a.results
+    rd = res.run_designs
+    names = [str(x) for x in res.designs["id"]]
+    out = []
+    for j, name in enumerate(names):
+        failed = np.flatnonzero((rd["design"] == j) & (rd["status"] != "ok"))
+        if failed.size:
+            n = int(np.count_nonzero(rd["design"] == j))
+            out.append(f"fes benchmark: design {name} failed in {failed.size} of its {n} runs, which are not scored; "
+                       f"the first: {rd['error'][failed[0]]}")
+    return out

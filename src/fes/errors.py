@@ -127,3 +127,24 @@ class AssemblyError(ProblemsError):
 
 class UsageError(FesError):
     """A command-line argument or API call that makes no sense."""
+
+
+def raised(exc: BaseException) -> str:
+    """``Type: message (file.py, line N)`` for an exception raised in a user's code (a design, a plugin): the
+    line is the innermost one of the traceback outside FES, the Python library and the installed packages
+    (for a syntax error, the line it names), so that the message points into the user's own file."""
+    import sysconfig
+    import traceback
+    from pathlib import Path
+
+    text = str(exc).strip().splitlines()
+    head = f"{type(exc).__name__}: {text[0][:300]}" if text else type(exc).__name__
+    if isinstance(exc, SyntaxError) and exc.filename:
+        return f"{type(exc).__name__}: {exc.msg} ({Path(exc.filename).name}, line {exc.lineno})"
+    ours = Path(__file__).resolve().parent
+    theirs = {Path(sysconfig.get_paths()[k]).resolve() for k in ("stdlib", "purelib", "platlib")}
+    for frame in reversed(traceback.extract_tb(exc.__traceback__)):
+        f = Path(frame.filename)
+        if f.is_file() and not any(f.resolve().is_relative_to(d) for d in (ours, *theirs)):
+            return f"{head} ({f.name}, line {frame.lineno})"
+    return head

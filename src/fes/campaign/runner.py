@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import fnmatch
 import hashlib
+import inspect
 import json
 import platform
 import socket
@@ -149,6 +150,23 @@ def _requirements(db: Database, record) -> list[str]:
     return []
 
 
+def _source_hashes(block) -> list[str]:
+    """SHA-256 of each file a design block's results depend on besides its record (its ``sources()``: the
+    team's module, a filter file), or of its class's module for a design block of another kind."""
+    if hasattr(block, "sources"):
+        files = block.sources()
+    else:
+        f = inspect.getsourcefile(type(block))
+        files = [Path(f)] if f else []
+    out = []
+    for f in files:
+        try:
+            out.append(hashlib.sha256(Path(f).read_bytes()).hexdigest())
+        except OSError:  # a file gone since it was loaded: its name stands in
+            out.append(str(f))
+    return out
+
+
 def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     """Probe the scenarios and lay out every run and chunk of ``spec``."""
     from ..db import sampling
@@ -178,6 +196,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
         groups.append(Group(len(groups), (d,), True))
 
     designs: dict[str, dict] = {}
+    code: dict[str, list[str]] = {}  # design -> hashes of the files its results depend on besides the database
     scenarios = []
     for si, sid in enumerate(spec.scenarios):
         sp = None
@@ -194,6 +213,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
             found = [b for b in blocks.values() if is_design(b)]
             for b in found:
                 designs.setdefault(b.name, design_info(b))
+                code.setdefault(b.name, _source_hashes(b))
             outputs = [f"{b}.{p}" for b, blk in blocks.items() for p in blk.outputs]
             patterns = list(spec.log) if spec.log else sc.log
             log = _match(patterns, outputs, f"scenario {sid!r}", spec) if patterns else []
@@ -234,6 +254,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     h.update(spec.fingerprint.encode())
     h.update(db.content_hash.encode())
     h.update(json.dumps([[g.designs, g.closed_loop] for g in groups]).encode())
+    h.update(json.dumps(code, sort_keys=True).encode())  # a design's code or filter file edited: not the same runs
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
     h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
@@ -374,8 +395,9 @@ def run_campaign(
         if folder.exists():
             old = folder.plan()
             if old.get("fingerprint") != plan.fingerprint:
-                raise UsageError(f"{folder.path} holds a campaign run with other settings or another database "
-                                 f"(campaign {old.get('campaign', {}).get('id')!r}); remove it to start afresh")
+                raise UsageError(f"{folder.path} holds a campaign run with other settings, another database or "
+                                 f"other versions of its designs (campaign {old.get('campaign', {}).get('id')!r}); "
+                                 "remove it to start afresh")
             plan_json = old
             done = folder.finished(plan.fingerprint, expected)
         else:
@@ -431,8 +453,8 @@ def _complete_output(output: Path, plan: Plan) -> dict[str, int]:
             if f.attrs.get("format") != FORMAT:
                 raise UsageError(f"{output} exists and is not a FES results file; remove it or choose another name")
             if f.attrs.get("fingerprint") != plan.fingerprint:
-                raise UsageError(f"{output} holds the results of a campaign with other settings or another "
-                                 "database; remove it or choose another name")
+                raise UsageError(f"{output} holds the results of a campaign with other settings, another "
+                                 "database or other versions of its designs; remove it or choose another name")
             st = read_table(f["runs"])["status"]
     except OSError as exc:
         raise UsageError(f"{output} exists but cannot be read ({exc}); remove it") from None

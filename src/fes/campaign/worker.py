@@ -29,7 +29,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import FesError
+from ..errors import FesError, raised
 
 OK, DIVERGED, FAILED = "ok", "diverged", "failed"
 
@@ -510,9 +510,9 @@ def import_plugins(plugins: Sequence[str]) -> None:
             sys.modules[name] = module
             try:
                 spec.loader.exec_module(module)
-            except Exception:
+            except Exception as exc:  # noqa: BLE001 - the plugin's own error, at its line, without our traceback
                 del sys.modules[name]
-                raise
+                raise FesError(f"plugin {item!r}: importing it raised {raised(exc)}") from None
         else:
             try:
                 importlib.import_module(item)

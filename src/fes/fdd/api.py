@@ -37,18 +37,20 @@ the simulation of the aircraft and of the other designs.
 
 from __future__ import annotations
 
+import inspect
 import math
 import operator
 import re
 import time as _time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np
 
 from .. import kernels
 from ..db.units import UNITS
-from ..errors import AssemblyError, FesError, Location, Problem
+from ..errors import AssemblyError, FesError, Location, Problem, raised
 from ..graph.block import Block, BlockContext, Params, RunStreams, honours_quiet, register_block
 from .bus import Bus
 
@@ -662,6 +664,22 @@ class DesignBlock(Block):
             out["estimates"] = est
         return out
 
+    def sources(self) -> list[Path]:
+        """The files whose contents decide what this design computes, besides its record: the modules of its
+        block and design classes (a team's ``.py`` file, or FES's own for a reference design) and what the
+        design names in ``source_files`` (a state-space filter's ``.npz`` or ``.mat``). A campaign's
+        fingerprint hashes them, so that results are not reused once one of them has changed."""
+        files = []
+        for cls in (type(self), type(self.design)):
+            try:
+                f = inspect.getsourcefile(cls)
+            except TypeError:  # a class without a source file (built in C, or made at run time)
+                f = None
+            if f:
+                files.append(Path(f))
+        files.extend(Path(f) for f in getattr(self.design, "source_files", ()))
+        return list(dict.fromkeys(files))
+
     @property
     def quiet_runs(self) -> bool:
         """The design's :attr:`Design.quiet_runs` (:func:`fes.graph.block.honours_quiet`)."""
@@ -804,5 +822,4 @@ def _describe(exc: BaseException) -> str:
 
     if isinstance(exc, DesignRaised):  # already "Type: message" from the worker
         return str(exc)[:300]
-    text = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {text[0][:300]}" if text else type(exc).__name__
+    return raised(exc)

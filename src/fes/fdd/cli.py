@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -101,18 +103,24 @@ def _show(args) -> int:
 
 
 def _check(args) -> int:
-    from .conformance import check_design, traces_from_simulation
+    from .conformance import alarm_vocabulary, check_design, traces_from_simulation
 
     if args.runs < 1:
         raise UsageError("--runs must be at least 1")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        raise UsageError(f"--duration must be a positive number of seconds, got {args.duration:g}")
     db = _database(args.db)
     subject, record = _subject(args, db)
+    if db is not None:
+        words, targets = alarm_vocabulary(db)
+        subject = dataclasses.replace(subject, alarm_words=words, alarm_targets=targets)
     traces = None
     failures = None
     from .api import declaration_problems
 
     probe = subject.make()
     try:
+        _check_set(args.set, probe)
         if declaration_problems(probe) or subject.bus.refusals(probe.name, subject.record_id, probe.inputs):
             pass  # nothing to simulate: the suite reports why
         elif args.replay:
@@ -125,6 +133,24 @@ def _check(args) -> int:
                           scenario_failures=failures)
     print(json.dumps(report.as_dict(), indent=2) if args.json else report.render())
     return 0 if report.passed else 1
+
+
+def _check_set(items, design) -> None:
+    """The ``--set`` settings against the design's declared ones: a name it does not declare, or a value of
+    another dimension, is the command line's mistake (exit 2), not the design's."""
+    from ..db.catalogue import suggest
+    from .conformance import parse_set
+
+    declared = getattr(design, "settings", {}) or {}
+    for name, dim in parse_set(items)[1].items():
+        if name not in declared:
+            raise UsageError(f"--set {name}: design {design.name!r} has no setting {name!r}"
+                             + (suggest(name, declared, "its settings") or
+                                f"; its settings: {', '.join(declared) or '(none)'}"))
+        spec = declared[name]
+        if dim != spec.dimension:
+            raise UsageError(f"--set {name}: design {design.name!r} declares it in {spec.unit} ({spec.dimension}); "
+                             f"the value given is {dim}")
 
 
 def _database(paths):
@@ -152,6 +178,9 @@ def _subject(args, db):
         cls = block_class(record.type)
         links = record.role_links("bus")
         bus_id = args.bus or (links[0].to if links else None)
+        if args.bus and (args.bus not in db or db[args.bus].type != BUS_TYPE):
+            raise UsageError(f"--bus {args.bus}: no bus record {args.bus!r} in the database; buses: "
+                             + (", ".join(r.id for r in db.of_type(BUS_TYPE) if r.type == BUS_TYPE) or "(none)"))
         if bus_id is None or bus_id not in db:
             raise UsageError(f"design record {record.id!r} links to no bus record in the database")
         bus = Bus.from_record(db[bus_id])
@@ -175,6 +204,8 @@ def _subject(args, db):
         raise UsageError(f"record {args.design!r} is a {record.type!r}, not a design record")
     if db is None:
         raise UsageError("cannot load the shipped database to find a bus; give --db with a bus record")
+    spec = args.design
+    design_from_spec(spec, base_dir=Path.cwd(), isolate=False) if not args.isolate else None  # fail early
     buses = [r for r in db.of_type(BUS_TYPE) if r.type == BUS_TYPE]
     if args.bus:
         if args.bus not in db or db[args.bus].type != BUS_TYPE:
@@ -187,8 +218,6 @@ def _subject(args, db):
         raise UsageError("give --bus ID: the database has " + (
             f"{len(buses)} bus records ({', '.join(r.id for r in buses)})" if buses else "no bus record"))
     values, dims = parse_set(args.set)
-    spec = args.design
-    design_from_spec(spec, base_dir=Path.cwd(), isolate=False) if not args.isolate else None  # fail early
     return Subject(spec, lambda: design_from_spec(spec, base_dir=Path.cwd(), isolate=args.isolate),
                    Bus.from_record(bus_rec), values, dims, DesignBlock, "design_under_check"), None
 

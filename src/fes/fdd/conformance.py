@@ -38,7 +38,8 @@ from typing import Callable
 import numpy as np
 
 from ..db.units import UNITS
-from ..errors import AssemblyError, FesError, UsageError
+from ..db.catalogue import suggest
+from ..errors import AssemblyError, FesError, UsageError, raised
 from ..graph.block import Block, BlockContext, Params
 from .api import API_VERSION, Design, DesignBlock, DesignContext, check_outputs
 from .bus import Bus
@@ -166,7 +167,8 @@ class Subject:
     """What is checked: a way to make the design, its settings' sources, and the bus.
 
     ``make()`` returns a new design object; ``params`` are the record's parameters (or the ``--set`` values),
-    ``dimensions`` the record's parameter dimensions where known (for the settings check).
+    ``dimensions`` the record's parameter dimensions where known (for the settings check); ``alarm_words`` and
+    ``alarm_targets``, where known (:func:`alarm_vocabulary` of the database), what an alarm class may name.
     """
 
     spec: str
@@ -176,6 +178,25 @@ class Subject:
     dimensions: dict = field(default_factory=dict)
     block_class: type = DesignBlock
     record_id: str = "design"
+    alarm_words: frozenset[str] | None = None
+    alarm_targets: frozenset[str] | None = None
+
+
+def alarm_vocabulary(db) -> tuple[frozenset[str], frozenset[str]]:
+    """What the figures of merit understand in an alarm class ``fault.target`` on this database: the words
+    that name a fault mode of one of its fault types (``jam``, ``solid_jam``, ``bias`` ..., with ``any``,
+    ``fault`` and ``disturbance``), and its records (a target is a record id); the records None where none is
+    one a fault can act on (a database of a bus alone says nothing about targets)."""
+    from ..fom.faults import DETECT_ONLY, DISTURBANCE, WILDCARD, Fault
+
+    words = {DETECT_ONLY, WILDCARD, DISTURBANCE}
+    roles = []
+    for name, rt in db.types.items():
+        if name.startswith("fault."):
+            words |= Fault("", name, "", {}).words
+            roles.extend(r for r in rt.role_specs.values() if r.name == "target")
+    targetable = any(role.admits(r.type) for r in db.records.values() for role in roles)
+    return frozenset(words), frozenset(db.records) if targetable else None
 
 
 def check_design(subject: Subject, traces: InputTraces | None = None, *, n_runs: int = 8, duration: float = 10.0,
@@ -193,6 +214,25 @@ def check_design(subject: Subject, traces: InputTraces | None = None, *, n_runs:
         return _run(report, subject, design, traces, n_runs, duration, seed, scenario_failures)
     finally:
         design.close()
+
+
+def _alarm_classes(report, design, words, targets) -> None:
+    """An alarm class on a record the database does not have fails (a typo: no fault is ever isolated to it);
+    one whose fault word names no fault mode of the database is noted: its alarms detect, but none counts as a
+    correct isolation (a class of the design's own, or a typo)."""
+    no_target = [a.name for a in design.alarm_classes if a.target and targets is not None and a.target not in targets]
+    if no_target:
+        report.add("alarm classes", FAIL, "; ".join(
+            f"{n}: no record {n.partition('.')[2]!r} in the database" + suggest(n.partition(".")[2], targets)
+            for n in no_target))
+        return
+    odd = [a.name for a in design.alarm_classes if a.fault not in words]
+    if odd:
+        report.add("alarm classes", INFO, "; ".join(f"{n}: {n.partition('.')[0]!r} names no fault mode of the "
+                                                 "database (its alarms detect, but never isolate correctly)"
+                                                 for n in odd))
+    else:
+        report.add("alarm classes", PASS, ", ".join(a.name for a in design.alarm_classes))
 
 
 def _block(subject: Subject, design: Design, n_runs: int, run_indices, seed: int = 0) -> DesignBlock:
@@ -215,6 +255,8 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     report.add("declarations", PASS, f"{_n(len(design.inputs), 'input')}, {_n(n_res, 'residual')}, "
                f"{_n(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
                f"{_n(n_est, 'estimate')}, sample time {design.sample_time:g} s")
+    if subject.alarm_words is not None:
+        _alarm_classes(report, design, subject.alarm_words, subject.alarm_targets)
     refusals = subject.bus.refusals(design.name, subject.record_id, design.inputs)
     if refusals:
         report.add("bus signals", FAIL, "\n".join(refusals))
@@ -275,7 +317,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     try:
         design.reset(n, {k: v.copy() for k, v in settings.items()}, ctx_for(all_rows))
     except Exception as exc:  # noqa: BLE001
-        report.add("reset", FAIL, f"reset({n}, ...) raised {type(exc).__name__}: {exc}")
+        report.add("reset", FAIL, f"reset({n}, ...) raised {raised(exc)}")
         return report
     report.add("reset", PASS, f"{n} runs")
 
@@ -283,7 +325,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     try:
         ref = run(design, all_rows, timed)
     except Exception as exc:  # noqa: BLE001
-        report.add("shapes and dtypes", FAIL, f"step() raised {type(exc).__name__}: {exc}")
+        report.add("shapes and dtypes", FAIL, f"step() raised {raised(exc)}")
         return report
     if isinstance(ref, str):
         report.add("shapes and dtypes", FAIL, ref)
@@ -314,7 +356,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
             d = make()
             again = run(d, all_rows)
         except Exception as exc:  # noqa: BLE001
-            again = f"raised {type(exc).__name__}: {exc}"
+            again = f"raised {raised(exc)}"
         finally:
             if d is not None and d is not design:
                 d.close()
@@ -338,7 +380,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         try:
             alone = run(design, [i], single_times if i == 0 else None)
         except Exception as exc:  # noqa: BLE001
-            problems.append(f"run {int(runs[i])} alone: step() raised {type(exc).__name__}: {exc}")
+            problems.append(f"run {int(runs[i])} alone: step() raised {raised(exc)}")
             continue
         if isinstance(alone, str):
             problems.append(f"run {int(runs[i])} alone: {alone}")
@@ -352,7 +394,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         try:
             back = run(design, rev)
         except Exception as exc:  # noqa: BLE001
-            back = f"step() raised {type(exc).__name__}: {exc}"
+            back = f"step() raised {raised(exc)}"
         if isinstance(back, str):
             problems.append(f"batch in reverse order: {back}")
         else:
@@ -502,7 +544,8 @@ def parse_set(items: list[str]) -> tuple[dict, dict]:
         try:
             nums = [float(x) for x in num.replace(",", " ").split()]
         except ValueError:
-            raise UsageError(f"--set {item!r}: {num!r} is not a number") from None
+            raise UsageError(f"--set {item!r}: expected a number and a unit of the vocabulary (0.5deg), got "
+                             f"{text!r}") from None
         if not nums:
             raise UsageError(f"--set {item!r}: no value")
         if unit not in UNITS:

@@ -20,6 +20,7 @@ import json
 import multiprocessing as mp
 import struct
 import weakref
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -89,6 +90,25 @@ def unpack(data: bytes) -> tuple[dict, list[np.ndarray]]:
 START_TIMEOUT = 60.0
 
 
+def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
+    """The file a design spec names (``file.py:Class``, or the module of ``module:Class``), found without
+    importing it here; none for a registered name."""
+    import importlib.util
+
+    target = spec.rpartition(":")[0]
+    if not target:
+        return ()
+    if target.endswith(".py"):
+        p = Path(target)
+        p = p if p.is_absolute() else Path(base_dir or Path.cwd()) / p
+        return (p.resolve(),) if p.is_file() else ()
+    try:
+        found = importlib.util.find_spec(target)
+    except (ImportError, ValueError):
+        return ()
+    return (Path(found.origin),) if found is not None and found.origin and found.origin.endswith(".py") else ()
+
+
 class IsolatedDesign(Design):
     """A design running in a worker process, with the declarations the worker reported.
 
@@ -113,6 +133,7 @@ class IsolatedDesign(Design):
     def __init__(self, spec: str, base_dir=None, timeout: float = 60.0, memory_limit: int | None = None,
                  start_timeout: float | None = None):
         self.spec = spec
+        self.source_files = _spec_files(spec, base_dir)  # what decides the design's results (DesignBlock.sources)
         self.timeout = float(timeout)
         start_timeout = max(self.timeout, START_TIMEOUT) if start_timeout is None else float(start_timeout)
         ctx = mp.get_context("spawn")

@@ -28,7 +28,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..errors import FesError, UsageError
+from ..errors import FesError, UsageError, raised
 
 if TYPE_CHECKING:  # the API (numba's kernels) is imported where a design is looked at, not for the CLI's options
     from .api import Design
@@ -124,7 +124,7 @@ def load_design_class(spec: str, base_dir: str | Path | None = None) -> type[Des
         except ImportError as exc:
             raise UsageError(f"design {spec!r}: cannot import module {path!r} ({exc})") from None
         except Exception as exc:  # noqa: BLE001 - the module's own code failed
-            raise UsageError(f"design {spec!r}: importing {path!r} raised {type(exc).__name__}: {exc}") from None
+            raise UsageError(f"design {spec!r}: importing {path!r} raised {raised(exc)}") from None
         return _checked(_attribute(module, attr, spec), spec)
     _load_builtins()
     if spec in _BUILTIN:
@@ -156,7 +156,7 @@ def design_from_spec(spec: str, base_dir: str | Path | None = None, isolate: boo
     try:
         return cls()
     except Exception as exc:  # noqa: BLE001
-        raise UsageError(f"design {spec!r}: {cls.__qualname__}() raised {type(exc).__name__}: {exc}") from None
+        raise UsageError(f"design {spec!r}: {cls.__qualname__}() raised {raised(exc)}") from None
 
 
 def base_dir_of(ctx) -> Path:
@@ -192,7 +192,7 @@ def _import_file(path: str, mtime_ns: int):
         spec.loader.exec_module(module)
     except Exception as exc:  # noqa: BLE001 - report the design file's own error without our traceback
         del sys.modules[name]
-        raise UsageError(f"{path}: importing it raised {type(exc).__name__}: {exc}") from None
+        raise UsageError(f"{path}: importing it raised {raised(exc)}") from None
     return module
 
 

@@ -426,11 +426,13 @@ class StateSpaceDesignBlock(DesignBlock):
                                      "give the design's sample_time in the record")
                 st = filt.dt
             filt = filt.discretised(st, text("discretisation", "zoh") or "zoh")
-            return StateSpaceDesign(
+            design = StateSpaceDesign(
                 filt, name=ctx.name, version=text("version", "1") or "1", authors=tuple(text("authors").split(";"))
                 if text("authors") else (), alarms=text("alarm_classes", "any").split() or ["any"],
                 evaluation=text("evaluation", "threshold") or "threshold", activity=text("activity"),
                 initial=text("initial", "steady") or "steady",
             )
+            design.source_files = (path,)  # the filter's numbers are the file's (DesignBlock.sources)
+            return design
         except UsageError as exc:
             raise AssemblyError.single(f"design record {ctx.name!r}: {exc.message}") from None

@@ -42,7 +42,8 @@ DEFINITIONS = {
     "excluded_runs": "runs that diverged or failed, and runs in which the design failed, are not scored",
     "excitation": "solid jam, disconnection and loss of effectiveness need the target's command to move more "
                   "than the requirement's excitation threshold from its reference after the onset",
-    "leaderboard": "no missed detection and no false alarm first (then fewer; a design that addresses none of "
+    "leaderboard": "no missed detection, no false alarm and no run in which the design failed first (then "
+                   "fewer; a design that addresses none of "
                    "the faults after those that do), then mean detection time, then cost (filter states, then "
                    "time per step per run)",
     "scored_runs": "every run that completed, the nominal one included",
@@ -162,6 +163,7 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
                             for c in r["cells"].values() if c["status"] == mx.NOT_MET)
         board.append({
             "design": did, "name": info["name"], "missed": total_missed, "false_alarm_runs": total_fa,
+            "failed_runs": int(totals["excluded"].get("design failed", 0)),
             "false_alarms_per_hour": totals["false_alarms_per_hour"],
             "mean_detection_time_s": float(np.mean(means)) if means else None,
             "fault_scenarios_addressed": addressed, "cells_not_met": cells_not_met,

@@ -89,8 +89,10 @@ def matrix_row(stats: dict, req, applicable: bool, design: dict) -> dict[str, di
 
 
 def leaderboard(per_design: list[dict]) -> list[dict]:
-    """Rank designs: ``per_design`` entries hold ``design``, ``missed``, ``false_alarm_runs``,
-    ``mean_detection_time_s`` (None: no detection), ``states`` and ``time_per_step_per_run_s`` (None: unknown).
+    """Rank designs: ``per_design`` entries hold ``design``, ``missed``, ``false_alarm_runs``, ``failed_runs``
+    (runs in which the design failed, which are not scored: each counts against it as a missed detection or a
+    false alarm does; absent: 0), ``mean_detection_time_s`` (None: no detection), ``states`` and
+    ``time_per_step_per_run_s`` (None: unknown).
 
     Returns the entries sorted, each with its ``rank`` (1-based) and the ``key`` it was ranked by.
     """
@@ -100,7 +102,7 @@ def leaderboard(per_design: list[dict]) -> list[dict]:
     faults_to_address = any(int(e.get("fault_scenarios_addressed", 0)) > 0 for e in per_design)
 
     def key(e):
-        violations = int(e["missed"]) + int(e["false_alarm_runs"])
+        violations = int(e["missed"]) + int(e["false_alarm_runs"]) + int(e.get("failed_runs", 0))
         # a design that addresses none of the campaign's faults detects nothing: it cannot lead by silence
         idle = faults_to_address and int(e.get("fault_scenarios_addressed", 0)) == 0
         return (0 if violations == 0 and not idle else 1, int(idle), violations, num(e["mean_detection_time_s"]),
