@@ -66,14 +66,48 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     (["replay", "{results}", "99"], "no run 99; run ids go from 0 to 12"),
     (["replay", "{results}", "-1"], "RUN_ID must be a run id"),
     (["replay", "{tmp}", "0"], "no such file"),
+    # nothing a campaign computed is replaced: its results file is not an output of anything else
+    (["replay", "{results}", "5", "-o", "{results}"], "holds a campaign's results"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}", "--serial"], "is a folder; give the name of a file"),
+    (["campaign", "run", "toy_lhs", "-o", "{results}/x.h5", "--serial"], "cannot make its folder"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--max-attempts", "0"], "--max-attempts must be at least 1"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--serial", "--plugin", "{tmp}/broken.py"],
+     "importing it raised SyntaxError: '(' was never closed (broken.py, line 2)"),
 ])
 def test_user_mistakes_exit_2_with_a_message(argv, message, results, tmp_path, capsys):
+    (tmp_path / "broken.py").write_text("import numpy\nx = (\n")
+    before = results.read_bytes()
     argv = [a.format(tmp=tmp_path, results=results) for a in argv]
     if argv[0] == "campaign" and argv[1] == "run" or argv[0] == "replay":
         argv += CLI_DB
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+    assert results.read_bytes() == before
+
+
+def test_a_damaged_results_file_is_refused_without_a_traceback(results, tmp_path, capsys):
+    """A results file damaged inside (not only cut short) gives a message and exit 2 wherever it is read."""
+    damaged = tmp_path / "damaged.h5"
+    data = bytearray(results.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + len(data) // 4] = bytes(len(data) // 4)
+    damaged.write_bytes(bytes(data))
+    for argv in (["campaign", "status", str(damaged)], ["fom", str(damaged)], ["replay", str(damaged), "3", *CLI_DB]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert "damaged" in err or "cannot be read" in err, (argv, err)
+
+
+def test_status_of_a_campaign_in_progress_says_how_to_complete_it(tmp_path, capsys):
+    """The command it suggests names the databases and plugins the campaign was started with."""
+    from fes.campaign.store import _resume_command
+
+    plan = {"campaign": {"id": "toy_mc"}, "provenance": {"database_paths": ["/d/a.xml", "/d/my db.xml"],
+                                                         "plugins": ["/p/blocks.py"]}}
+    line = _resume_command(plan, tmp_path / "r.h5")
+    assert line == (f"fes campaign run toy_mc --db /d/a.xml --db '/d/my db.xml' --plugin /p/blocks.py "
+                    f"-o {tmp_path / 'r.h5'} --resume")
 
 
 def test_not_a_results_file(tmp_path, capsys):

@@ -52,6 +52,7 @@ from __future__ import annotations
 import ast
 import inspect
 import json
+import math
 import multiprocessing as mp
 import os
 import platform
@@ -79,7 +80,7 @@ def register(sub) -> None:
     p.add_argument("--hand-duration", type=float, default=10.0,
                    help="flight time of the hand-numpy peer, s (default 10; its figure is per flight-second)")
     p.add_argument("--memory-runs", type=int, nargs="*", default=[64, 256, 1024], help="batch sizes for memory")
-    p.add_argument("--skip", nargs="*", default=[], choices=["jsbsim", "hand_numpy", "pseudolinear", "memory",
+    p.add_argument("--skip", nargs="*", action="extend", default=[], choices=["jsbsim", "hand_numpy", "pseudolinear", "memory",
                                                              "machine"], help="measurements to leave out")
     p.add_argument("--sensor-rate", type=float, default=None, metavar="HZ",
                    help="also fly the closed loop with every sensor sampled at HZ (a variant of the data, e.g. 50)")
@@ -642,8 +643,12 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
 def _main(args) -> int:
     from .errors import UsageError
 
-    if any(n < 1 for n in args.runs) or args.duration <= 0:
+    if any(n < 1 for n in args.runs) or not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError("--runs must be >= 1 and --duration > 0")
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be at least 1, not {args.workers}")
+    if not (math.isfinite(args.hand_duration) and args.hand_duration > 0):
+        raise UsageError(f"--hand-duration must be > 0, not {args.hand_duration}")
     if args.rounds < 1:
         raise UsageError(f"--rounds must be >= 1, not {args.rounds}")
     say = None if args.json else (lambda msg: print(msg, file=sys.stderr, flush=True))
@@ -655,9 +660,11 @@ def _main(args) -> int:
     for m in report["measurements"]:
         kind = m["measurement"]
         if kind == "closed_loop":
-            ratio = f"{m['ratio']:.1f}x JSBSim" if "ratio" in m else "JSBSim: " + str((m["peer"] or {}).get("error"))
+            peer = m["peer"] or {}
+            ratio = (f"{m['ratio']:.1f}x JSBSim, {peer.get('flight_seconds_per_second', float('nan')):,.0f}"
+                     if "ratio" in m else f"JSBSim: {peer['error']}" if peer.get("error") else "JSBSim not flown")
             print(f"closed loop  {m['fes']['n_runs']:5d} runs: {m['flight_seconds_per_second']:10,.0f} flight-s/s  "
-                  f"({ratio}, {m['peer'].get('flight_seconds_per_second', float('nan')):,.0f}; "
+                  f"({ratio}; "
                   f"{100 * m['fes'].get('system_share', 0.0):.0f} % system time)")
         elif kind == "closed_loop_unlogged":
             ratio = f"{m['ratio']:.1f}x JSBSim, " if "ratio" in m else ""

@@ -66,6 +66,33 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:  # output piped into head or similar
         return 0
+    except OSError as exc:  # the file system's refusal (a folder where a file goes, a full disk, no permission)
+        print(f"fes {args.command}: {_os_error(exc)}", file=sys.stderr)
+        return 2
+    except Exception as exc:
+        if not _from_h5py(exc):
+            raise  # a bug in FES: its traceback
+        print(f"fes {args.command}: an HDF5 file cannot be read ({exc}): it is damaged or not complete",
+              file=sys.stderr)
+        return 2
+
+
+def _os_error(exc: OSError) -> str:
+    if exc.filename and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    if _from_h5py(exc):  # h5py names no file: the library's own words
+        return f"an HDF5 file cannot be read or written ({exc}): it is damaged, not complete or not HDF5"
+    return str(exc)
+
+
+def _from_h5py(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised inside h5py (what a damaged HDF5 file gives, whatever its type)."""
+    tb = exc.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_globals.get("__name__", "").startswith("h5py"):
+            return True
+        tb = tb.tb_next
+    return False
 
 
 if __name__ == "__main__":  # pragma: no cover

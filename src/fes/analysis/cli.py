@@ -9,6 +9,7 @@ import numpy as np
 
 from ..db.cli import add_db_option
 from ..errors import UsageError
+from ..paths import output_file
 
 
 def register(sub) -> None:
@@ -80,6 +81,12 @@ def _do_trim(args):
     from ..db import load
     from .trim import trim_batch
 
+    for name in ("mass", "xcg", "zcg"):
+        v = getattr(args, name)
+        if v is not None and not np.isfinite(v):
+            raise UsageError(f"--{name} must be a finite number, got {v}")
+    if args.mass is not None and not args.mass > 0:
+        raise UsageError(f"--mass must be positive (kg), got {args.mass:g}")
     db = load(args.db)
     c = _aircraft(db, args.aircraft)
     if args.density is not None:
@@ -136,6 +143,9 @@ def _trim_command(args) -> int:
 def _linearise_command(args) -> int:
     from . import linearise as lin
 
+    if not (np.isfinite(args.step) and 0 < args.step <= 0.1):
+        raise UsageError(f"--step is a relative finite-difference step, above 0 and at most 0.1, got {args.step:g}")
+    output_file(args.output)
     _, _, result = _do_trim(args)
     sys_full = lin.linearise(result, step=args.step, name=args.aircraft)
     model = {"full": sys_full, "longitudinal": lin.longitudinal(sys_full), "lateral": lin.lateral(sys_full)}
@@ -165,6 +175,7 @@ def _plants_command(args) -> int:
     from ..db import load
     from .envelope import GRID_TYPE, Grid, build_plants, write_plants
 
+    output_file(args.output)
     db = load(args.db)
     if args.grid not in db or db[args.grid].type != GRID_TYPE:
         known = ", ".join(sorted(r.id for r in db.of_type(GRID_TYPE))) or "(none)"

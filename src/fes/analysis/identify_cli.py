@@ -23,6 +23,7 @@ import numpy as np
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
+from ..paths import output_file
 
 CASE_TYPE = "identification.state_space"
 
@@ -116,7 +117,7 @@ def fly(db, case, scenario: str | None = None, duration: float | None = None) ->
             samples[n].append(np.array(signals[n], dtype=float))
 
     T = asm.scenario.duration if duration is None else float(duration)
-    if not T > 0:
+    if not (np.isfinite(T) and T > 0):
         raise UsageError(f"duration must be positive, got {T}")
     engine = Engine(graph)
     engine.run(T, observers=[observe])
@@ -137,6 +138,8 @@ def _identify(args) -> int:
         raise UsageError(f"--tolerance must be positive, got {args.tolerance}")
     if args.output and args.method != "sls":
         raise UsageError("-o/--output writes the estimates' histories of --method sls")
+    if args.output:
+        output_file(args.output)
     db = load(args.db)
     case = find_case(db, args.case)
     flight = fly(db, case, args.scenario, args.duration)

@@ -7,6 +7,7 @@ import sys
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
+from ..paths import output_file
 
 
 def _plugin_option(p) -> None:
@@ -79,6 +80,9 @@ def _run(args) -> int:
     from .runner import run_campaign
     from .store import parts_dir
 
+    output_file(args.output, keep_results=False)  # not a folder, its folder made: before the campaign
+    if args.max_attempts is not None and args.max_attempts < 1:
+        raise UsageError(f"--max-attempts must be at least 1, got {args.max_attempts}")
     db = load(args.db)
     campaign = args.campaign
     if args.design:
@@ -152,7 +156,7 @@ def _status(args) -> int:
               f"({counts})")
     else:
         print(f"{s['file']}: campaign {s['campaign']}, in progress: {s['chunks_done']} of {s['n_chunks']} chunks "
-              f"done ({counts}); complete it with: fes campaign run {s['campaign']} -o {s['file']} --resume")
+              f"done ({counts}); complete it with (adding any --design it was started with):\n  {s['resume']}")
     for e in s["failed_examples"]:
         print(f"  run {e['run']} ({e['scenario']}): {e['status']}: {e['error']}")
     return 0
@@ -165,6 +169,8 @@ def _replay(args) -> int:
 
     if args.run < 0:
         raise UsageError(f"RUN_ID must be a run id (0 or more), got {args.run}")
+    if args.output:
+        output_file(args.output)  # before the flight: not a folder, nor the results it replays
     r = replay(args.results, args.run, db_paths=args.db, plugins=args.plugin)
     res = r.result
     diffs = r.differences()

@@ -129,17 +129,20 @@ def _process_main(conn) -> None:
         conn.send(("setup_error", f"{type(exc).__name__}: {exc}"))
         return
     conn.send(("ready", worker_label()))
-    while True:
-        try:
-            task = conn.recv()
-        except (EOFError, KeyboardInterrupt):
-            return
-        if task is None:
-            return
-        if isinstance(task, WarmUp):  # no reply: the driver has sent the first chunk already
-            warm(payload.db, task)
-            continue
-        conn.send(("result", run_task(payload.db, task)))
+    try:
+        while True:
+            try:
+                task = conn.recv()
+            except EOFError:
+                return
+            if task is None:
+                return
+            if isinstance(task, WarmUp):  # no reply: the driver has sent the first chunk already
+                warm(payload.db, task)
+                continue
+            conn.send(("result", run_task(payload.db, task)))
+    except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the driver says so, once, and keeps
+        return  # the chunks finished so far; a worker's traceback would only repeat it
 
 
 @dataclass

@@ -114,6 +114,8 @@ def read_table(group: h5py.Group) -> dict[str, np.ndarray]:
     """A group of equal-length columns as a dict of numpy arrays (strings decoded to ``str``)."""
     out = {}
     for name, ds in group.items():
+        if ds is None:  # h5py's answer for an object the file's own index cannot find
+            raise FesError(f"{group.file.filename}: {group.name}/{name} cannot be read: the file is damaged")
         if h5py.check_string_dtype(ds.dtype) is not None:
             out[name] = ds.asstr()[()].astype(object) if ds.shape else np.array([], dtype=object)
         else:
@@ -618,7 +620,21 @@ def status_summary(path: str | os.PathLike) -> dict:
     return {"file": str(path), "campaign": plan["campaign"]["id"], "complete": False, "n_runs": int(plan["n_runs"]),
             "n_chunks": int(plan["n_chunks"]), "chunks_done": len(done),
             "counts": {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))},
-            "failed_examples": _examples(runs)}
+            "failed_examples": _examples(runs), "resume": _resume_command(plan, path)}
+
+
+def _resume_command(plan: dict, path: Path) -> str:
+    """The ``fes campaign run`` that completes the campaign in progress: its databases and plugins as it was
+    started with (the plan's provenance), its file, ``--resume``."""
+    import shlex
+
+    prov = plan.get("provenance", {})
+    words = ["fes", "campaign", "run", plan["campaign"]["id"]]
+    for p in prov.get("database_paths") or []:
+        words += ["--db", p]
+    for p in prov.get("plugins") or []:
+        words += ["--plugin", p]
+    return shlex.join(words + ["-o", str(path), "--resume"])
 
 
 def _examples(runs: dict, limit: int = 5) -> list[dict]:

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import fnmatch
+import math
 import sys
 from pathlib import Path
 
 from ..db.cli import add_db_option
 from ..errors import AssemblyError, FesError, UsageError
+from ..paths import output_file
 
 
 def register(sub) -> None:
@@ -43,10 +45,13 @@ def _simulate(args) -> int:
     from .engine import Engine
     from .io import write_simulation
 
+    output_file(args.output)
     db = load(args.db)
     runs = args.runs
     if runs is not None and runs < 1:
         raise UsageError("--runs must be at least 1")
+    if args.decimation is not None and args.decimation < 1:
+        raise UsageError(f"--decimation must be at least 1 (every base step), got {args.decimation}")
     nominal = runs is None
     try:
         asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
@@ -54,8 +59,8 @@ def _simulate(args) -> int:
         raise abstract_hint(db, args.scenario, exc) from None
     sc = asm.scenario
     duration = sc.duration if args.duration is None else args.duration
-    if not duration > 0:
-        raise UsageError(f"duration must be positive, got {duration}")
+    if not (math.isfinite(duration) and duration > 0):
+        raise UsageError(f"duration must be a positive number of seconds, got {duration}")
     outputs = [f"{b}.{p}" for b, blk in asm.graph.blocks.items() for p in blk.outputs]
     patterns = args.log if args.log is not None else sc.log
     log = _match(patterns, outputs) if patterns else []
@@ -165,6 +170,8 @@ def _plot(args) -> int:
     fig.suptitle(args.title or ", ".join(sorted({str(f.attrs.get("scenario")) for f in files})), fontsize=10)
     fig.tight_layout()
     out = Path(args.output)
+    if not out.suffix:  # matplotlib would write OUT.png: say so, and write what it says
+        out = out.with_suffix(".png")
     try:
         fig.savefig(out, dpi=130)
     except (ValueError, OSError) as exc:

@@ -211,6 +211,12 @@ def _scatter_panel(ax, a: Assessment, scenario: str, name: str, col: dict, fault
     ax.grid(alpha=0.3)
 
 
+def _legend(ax) -> None:
+    """The designs' legend, where there is one (a campaign without designs plots nothing labelled)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7, loc="best")
+
+
 def sweep(a: Assessment, scenario: str) -> Figure | None:
     """Detection time against each varying fault parameter (a fault-size sweep); missed runs as crosses."""
     names = _fault_parameters(a, scenario)
@@ -221,7 +227,7 @@ def sweep(a: Assessment, scenario: str) -> Figure | None:
     axes = fig.subplots(len(names), 1, squeeze=False)[:, 0]
     for ax, name in zip(axes, names):
         _scatter_panel(ax, a, scenario, name, col, True)
-    axes[0].legend(fontsize=7, loc="best")
+    _legend(axes[0])
     fig.suptitle(f"{scenario}: detection time against fault size (x: missed detection)", fontsize=10)
     return fig
 
@@ -280,7 +286,7 @@ def robustness(a: Assessment, scenario: str) -> Figure | None:
         ax.set_title(cat, fontsize=9)
     for ax in axes[n:]:
         ax.set_visible(False)
-    axes[0].legend(fontsize=7, loc="best")
+    _legend(axes[0])
     what = "detection time (x: missed)" if faulty else "false alarms per run"
     missing = missing_categories(a, scenario)
     fig.suptitle(f"{scenario}: {what} against the uncertain parameters"
@@ -298,6 +304,10 @@ def matrix(a: Assessment) -> Figure:
     scen = [s["id"] for s in doc["scenarios"]]
     cells = {(r["scenario"], r["design"]): r["cells"] for r in doc["matrix"]["rows"]}
     fig = _figure(min(3.0 + 2.6 * len(designs), 16), 1.4 + 0.38 * len(scen))
+    if not designs:  # a campaign of flights without a design (a tuning sweep): nothing to score
+        fig.text(0.5, 0.5, "No FDD design ran in this campaign: there is no matrix to draw.", ha="center",
+                 va="center", fontsize=10)
+        return fig
     axes = fig.subplots(1, len(designs), squeeze=False, sharey=True)[0]
     for ax, did in zip(axes, designs):
         img = np.ones((len(scen), len(COLUMNS), 3))

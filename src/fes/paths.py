@@ -1,0 +1,41 @@
+"""Output files checked before the work that fills them, so that a bad path costs nothing computed."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .errors import UsageError
+
+
+def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bool = True) -> Path:
+    """``path`` as a file a command may write, its folder made where it is missing.
+
+    Refused (:class:`~fes.errors.UsageError`): a folder; a path whose folder cannot be made (a file stands
+    where a folder should, no permission); and a campaign's results file, which only ``fes campaign run
+    --resume`` completes and nothing else replaces (a replay or a simulation written over it would lose every
+    run). ``keep_results=False`` lets the campaign runner itself name one, to complete it.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{option} {path}: is a folder; give the name of a file")
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{option} {path}: cannot make its folder {p.parent}: {exc.strerror or exc}") from None
+    if keep_results and p.is_file() and _campaign_results(p):
+        raise UsageError(f"{option} {path} holds a campaign's results (fes campaign run): write elsewhere, or "
+                         "remove it first")
+    return p
+
+
+def _campaign_results(path: Path) -> bool:
+    import h5py
+
+    from .campaign.store import FORMAT
+
+    try:
+        with h5py.File(path, "r") as f:
+            return f.attrs.get("format") == FORMAT
+    except (OSError, ValueError):  # not HDF5, or unreadable: not a campaign's results either
+        return False

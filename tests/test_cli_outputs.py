@@ -1,0 +1,80 @@
+"""Output paths and numbers the commands refuse before any work (exit 2, one line, nothing written), and the
+file-system errors they report instead of a traceback."""
+
+from __future__ import annotations
+
+import pytest
+
+from fes.cli import main
+
+
+@pytest.fixture
+def places(tmp_path):
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "a_file").write_text("not a folder")
+    return tmp_path
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", "{t}/folder"], "is a folder; give the name of a file"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", "{t}/a_file/x.h5"], "cannot make its folder"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "inf", "-o", "{t}/x.h5"], "positive number of seconds, got inf"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "nan", "-o", "{t}/x.h5"], "positive number of seconds, got nan"),
+    (["simulate", "sc_ail_li_solid_jam", "--decimation", "0", "-o", "{t}/x.h5"], "--decimation must be at least 1"),
+    (["linearise", "--tas", "80", "--altitude", "300", "--step", "0", "-o", "{t}/l.npz"], "above 0 and at most 0.1"),
+    (["linearise", "--tas", "80", "--altitude", "300", "-o", "{t}/a_file/l.npz"], "cannot make its folder"),
+    (["trim", "--tas", "80", "--altitude", "300", "--mass", "0"], "--mass must be positive"),
+    (["trim", "--tas", "80", "--altitude", "300", "--xcg", "nan"], "--xcg must be a finite number"),
+    (["plants", "--grid", "grid_coarse", "-o", "{t}/folder"], "is a folder"),
+    (["check-design", "local_monitor", "--duration", "-1"], "--duration must be a positive number of seconds"),
+    (["check-design", "local_monitor", "--set", "nosuch=1"], "design 'local_monitor' has no setting 'nosuch'"),
+    (["check-design", "local_monitor", "--set", "threshold=0.3s"], "declares it in"),
+    (["check-design", "local_monitor", "--bus", "nosuch"], "no bus record 'nosuch' in the database; buses:"),
+    (["check-design", "nosuch"], "no design named 'nosuch'"),
+    (["bench", "--runs", "2", "--duration", "1", "--workers", "0"], "--workers must be at least 1"),
+])
+def test_refused_before_any_work(argv, message, places, capsys):
+    before = sorted(p.name for p in places.iterdir())
+    assert main([a.format(t=places) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err, err
+    assert sorted(p.name for p in places.iterdir()) == before  # nothing written, no temporary file left
+
+
+def test_a_file_system_refusal_is_one_line(tmp_path, capsys, monkeypatch):
+    """What only the writing finds (a full disk, a permission) is reported as the file and the system's reason,
+    exit 2, not as a traceback."""
+    import fes.graph.io
+
+    def refuse(path, *args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(fes.graph.io, "write_simulation", refuse)
+    out = tmp_path / "x.h5"
+    assert main(["simulate", "sc_ail_li_solid_jam", "--duration", "0.1", "-o", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err.strip() == f"fes simulate: {out}: Permission denied"
+
+
+def test_plot_names_the_file_it_writes(tmp_path, capsys):
+    sim = tmp_path / "s.h5"
+    assert main(["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", str(sim), "--quiet"]) == 0
+    assert main(["plot", str(sim), "rcam.p", "-o", str(tmp_path / "noext")]) == 0
+    out = capsys.readouterr().out
+    assert (tmp_path / "noext.png").is_file() and out.strip().endswith(f"-> {tmp_path / 'noext.png'}")
+
+
+def test_bench_skips_add_up(monkeypatch, capsys):
+    """Two --skip options leave out what both name (argparse's extend), and a closed loop without JSBSim prints."""
+    import fes.bench as bench
+
+    seen = {}
+
+    def fake_run(runs, duration, workers, hand, memory, skip, *rest):
+        seen["skip"] = list(skip)
+        return {"measurements": [{"measurement": "closed_loop", "flight_seconds_per_second": 10.0, "peer": None,
+                                  "fes": {"n_runs": 2, "system_share": 0.0}}]}
+
+    monkeypatch.setattr(bench, "run", fake_run)
+    assert main(["bench", "--runs", "2", "--duration", "1", "--skip", "jsbsim", "--skip", "memory"]) == 0
+    assert seen["skip"] == ["jsbsim", "memory"]
+    assert "JSBSim not flown" in capsys.readouterr().out
