@@ -210,3 +210,16 @@ def test_campaigns_tuning_and_assessment(db, ours):
     assert set(EXPECTED) <= set(default.scenarios)
     # the assessment draws its own runs: no seed of a tuning campaign is reused
     assert not {c.seed for c in tuning} & {c.seed for c in assessment}
+
+
+def test_the_guides_new_scenario_validates_and_flies(tmp_path):
+    """The example of docs/scenarios.md (a flight condition, a fault and a scenario extending a base) loads
+    beside the shipped database and assembles with its fault, condition and inherited parameters."""
+    text = (Path(__file__).resolve().parents[1] / "docs" / "scenarios.md").read_text()
+    xml = text.split("### Adding a fault scenario")[1].split("```xml")[1].split("```")[0]
+    (tmp_path / "mine.xml").write_text(xml.lstrip())
+    db = load([shipped_database_dir(), tmp_path / "mine.xml"])
+    asm = assemble(db, "sc_ail_li_jam_large_slow", 2, unit_points="random")
+    assert "f_ail_li_jam_large" in asm.scenario.members and asm.scenario.initial == "trim_slow"
+    assert asm.scenario.decimation == int(db["sc_base"]["decimation"]) == 2
+    Engine(asm.graph).run(1.0)
