@@ -223,3 +223,10 @@ def test_the_guides_new_scenario_validates_and_flies(tmp_path):
     assert "f_ail_li_jam_large" in asm.scenario.members and asm.scenario.initial == "trim_slow"
     assert asm.scenario.decimation == int(db["sc_base"]["decimation"]) == 2
     Engine(asm.graph).run(1.0)
+
+
+def test_a_scenario_flown_at_each_runs_own_point_says_so(capsys):
+    """The pseudo-linear scenario starts every run at its own plant's trim: no single speed and altitude."""
+    assert main(["scenarios", "sc_pl_fault_free"]) == 0
+    out = capsys.readouterr().out
+    assert "each run's own point of trim_lti_grid (initial.lti_grid)" in out and "nan" not in out

@@ -57,7 +57,7 @@ def describe_scenario(db, scenario_id: str) -> dict:
     condition = {}
     if sc.initial and sc.initial in db:
         init = db[sc.initial]
-        condition = {"id": init.id, "tas": float(np.asarray(init.get("tas", np.nan))),
+        condition = {"id": init.id, "type": init.type, "tas": float(np.asarray(init.get("tas", np.nan))),
                      "altitude": float(np.asarray(init.get("altitude", np.nan))),
                      "gamma_deg": float(np.asarray(init.get("gamma", 0.0))) * _DEG,
                      "turn_rate_deg_s": float(np.asarray(init.get("turn_rate", 0.0))) * _DEG}
@@ -138,8 +138,13 @@ def _scenarios(args) -> int:
     for r in rows:
         fault = ", ".join(f"{f['type'].removeprefix('fault.')} on {f['target']} at {_onset(f)}" for f in r["faults"])
         fc = r["flight_condition"]
-        cond = (f"{fc['tas']:g} m/s at {fc['altitude']:g} m" + (f", gamma {fc['gamma_deg']:g} deg" if fc.get("gamma_deg")
-                else "")) if fc else "(no initial condition)"
+        if not fc:
+            cond = "(no initial condition)"
+        elif not (np.isfinite(fc["tas"]) and np.isfinite(fc["altitude"])):  # a grid of points, one a run
+            cond = f"each run's own point of {fc['id']} ({fc['type']})"
+        else:
+            cond = f"{fc['tas']:g} m/s at {fc['altitude']:g} m" + (f", gamma {fc['gamma_deg']:g} deg"
+                                                                  if fc.get("gamma_deg") else "")
         wind = ", ".join(w["id"] for w in r["wind"]) or "-"
         req = r["requirement"]["summary"] if r["requirement"] else "(no requirement record)"
         print(f"{r['id']}")
