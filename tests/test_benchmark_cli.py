@@ -50,6 +50,14 @@ def test_benchmark_says_which_designs_failed_and_does_not_rank_them_clean(tmp_pa
     assert not any(e["clean"] for e in board[1:])
 
 
+def test_a_refused_benchmark_leaves_no_empty_folder(tmp_path, capsys):
+    import campaign_support
+
+    out = tmp_path / "never"
+    assert main(["benchmark", *campaign_support.CLI_DB, "--serial", "--campaign", "bad_design", "-o", str(out)]) == 2
+    assert "not an FDD design" in capsys.readouterr().err and not out.exists()
+
+
 def test_benchmark_with_chosen_designs_and_campaign(tmp_path, capsys):
     out = tmp_path / "one"
     assert main(["benchmark", *CLI_DB, "--serial", "--quiet", "--campaign", "fom_toy_sweep", "--design", "det",

@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from .db.cli import add_db_option
-from .errors import UsageError
+from .errors import FesError, UsageError
 
 #: campaign ids ``fes benchmark`` looks for first, in this order
 DEFAULT_CAMPAIGN_IDS = ("benchmark", "assessment", "default_assessment")
@@ -99,6 +99,7 @@ def _benchmark(args) -> int:
     if not spec.designs:
         raise UsageError(f"campaign {cid!r} links no design; give designs with --design NAME")
     out = Path(args.output)
+    made = not out.exists()
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -115,7 +116,11 @@ def _benchmark(args) -> int:
         print(f"fes benchmark: interrupted; finished chunks are kept in {parts_dir(results)}; run the same command "
               "again to complete the campaign", file=sys.stderr)
         return 130
-    except UsageError as exc:
+    except FesError as exc:
+        if made and not any(out.iterdir()):  # refused before anything was written: no empty folder left behind
+            out.rmdir()
+        if not isinstance(exc, UsageError):
+            raise
         if resume and "other settings" in str(exc):
             raise UsageError(f"{results} holds the results of another campaign, other designs, or a design whose "
                              "code or filter file has changed since; choose another -o DIR or remove it") from None
