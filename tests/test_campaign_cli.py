@@ -40,6 +40,13 @@ def test_run_prints_a_summary_and_status_reads_it(results, capsys, tmp_path):
     assert st["complete"] and st["counts"] == {"ok": 13}
 
 
+def test_run_names_the_designs_that_failed(capsys, tmp_path):
+    assert main(["campaign", "run", "toy_faults", "-o", str(tmp_path / "f.h5"), "--serial", *CLI_DB]) == 0
+    out = capsys.readouterr().out
+    assert "design det_fail failed in 9 of its 9 runs (not scored); the first: design 'det_fail' failed" in out
+    assert "design det_nan failed in 1 of its 9 runs" in out and "design det failed" not in out
+
+
 def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     sim = tmp_path / "run5.h5"
     assert main(["replay", str(results), "5", "-o", str(sim), *CLI_DB]) == 0

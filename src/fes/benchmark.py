@@ -71,7 +71,7 @@ def _benchmark(args) -> int:
     from .campaign.executors import make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
-    from .campaign.store import parts_dir
+    from .campaign.store import failed_designs, parts_dir
     from .campaign.worker import import_plugins
     from .db import load
     from .fdd.registry import designs_from_arguments
@@ -133,8 +133,9 @@ def _benchmark(args) -> int:
         board = a.document["leaderboard"]
         best = board[0] if board else None
         print(f"{results}\n{files.fom_json}\n{files.html}\n{files.pdf}")
-        for line in design_failures(a):
-            print(line, file=sys.stderr)
+        for name, failed, runs, first in failed_designs(a.results.designs, a.results.run_designs):
+            print(f"fes benchmark: design {name} failed in {failed} of its {runs} runs, which are not scored; "
+                  f"the first: {first}", file=sys.stderr)
         if best is not None:
             record = ("no missed detection, no false alarm" if best["clean"] else
                       f"{best['missed']} missed detection(s), {best['false_alarm_runs']} false-alarm run(s)"
@@ -142,21 +143,3 @@ def _benchmark(args) -> int:
             print(f"best design: {best['design']} ({record}), {len(board)} design(s) ranked; "
                   f"{time.perf_counter() - t0:.0f} s in all; open {files.html}")
     return 0
-
-
-def design_failures(a) -> list[str]:
-    """A line for each design that failed in some of its runs (those runs are not scored, so its figures are of
-    the others): how many, and the first failure's message."""
-    import numpy as np
-
-    res = a.results
-    rd = res.run_designs
-    names = [str(x) for x in res.designs["id"]]
-    out = []
-    for j, name in enumerate(names):
-        failed = np.flatnonzero((rd["design"] == j) & (rd["status"] != "ok"))
-        if failed.size:
-            n = int(np.count_nonzero(rd["design"] == j))
-            out.append(f"fes benchmark: design {name} failed in {failed.size} of its {n} runs, which are not scored; "
-                       f"the first: {rd['error'][failed[0]]}")
-    return out

@@ -78,7 +78,7 @@ def _run(args) -> int:
     from ..db import load
     from .executors import make_executor
     from .runner import run_campaign
-    from .store import parts_dir
+    from .store import ResultsFile, failed_designs, parts_dir
 
     output_file(args.output, keep_results=False)  # not a folder, its folder made: before the campaign
     if args.max_attempts is not None and args.max_attempts < 1:
@@ -108,6 +108,9 @@ def _run(args) -> int:
         return 130
     if not args.quiet:
         print(summary.line())
+        res = ResultsFile(summary.output)
+        for name, failed, runs, first in failed_designs(res.designs, res.run_designs):
+            print(f"design {name} failed in {failed} of its {runs} runs (not scored); the first: {first}")
     return 0
 
 

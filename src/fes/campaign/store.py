@@ -637,6 +637,19 @@ def _resume_command(plan: dict, path: Path) -> str:
     return shlex.join(words + ["-o", str(path), "--resume"])
 
 
+def failed_designs(designs: dict, run_designs: dict) -> list[tuple[str, int, int, str]]:
+    """``(design, failed runs, its runs, the first failure's message)`` for each design that failed in some of
+    its runs, from a results file's ``designs`` and ``run_designs`` tables (runs in which a design failed are
+    not scored: its figures are those of the others)."""
+    out = []
+    for j, name in enumerate(designs["id"]):
+        mine = run_designs["design"] == j
+        failed = np.flatnonzero(mine & (run_designs["status"] != "ok"))
+        if failed.size:
+            out.append((str(name), int(failed.size), int(np.count_nonzero(mine)), str(run_designs["error"][failed[0]])))
+    return out
+
+
 def _examples(runs: dict, limit: int = 5) -> list[dict]:
     bad = np.flatnonzero((runs["status"] != "ok") & (runs["status"] != "pending"))
     return [{"run": int(runs["run"][i]), "scenario": str(runs["scenario"][i]), "status": str(runs["status"][i]),
