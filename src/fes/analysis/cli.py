@@ -81,7 +81,7 @@ def _do_trim(args):
     from ..db import load
     from .trim import trim_batch
 
-    for name in ("mass", "xcg", "zcg"):
+    for name in ("tas", "cas", "mach", "mass", "xcg", "zcg"):
         v = getattr(args, name)
         if v is not None and not np.isfinite(v):
             raise UsageError(f"--{name} must be a finite number, got {v}")

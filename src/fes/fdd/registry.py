@@ -237,6 +237,8 @@ def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str
     campaign pickles to its workers). Without ``bus``, the bus the records ``like`` read (the campaign's own
     designs) is used when they agree, else the database's only bus.
     """
+    if bus is not None and (bus not in db or db[bus].type != "bus"):  # given, and wrong: whatever it would serve
+        raise UsageError(f"--bus {bus}: no bus record {bus!r} in the database")
     if bus is None:
         buses = {link.to for rid in like if rid in db for link in db[rid].role_links("bus")}
         if len(buses) != 1:
@@ -256,8 +258,6 @@ def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str
         if bus is None:
             raise UsageError(f"--design {item}: say which bus it reads with --bus (the database has "
                              f"{', '.join(sorted(r.id for r in db.of_type('bus')))})")
-        if bus not in db or db[bus].type != "bus":
-            raise UsageError(f"--bus {bus}: no bus record {bus!r} in the database")
         rec = design_record(item, bus)
         while rec.id in db and rec.id not in out:
             rec.id += "_"
