@@ -394,6 +394,17 @@ CASES: dict[str, tuple[list[str], str]] = {
 }
 
 # whole documents: (fragments, text with {catalogue})
+# a document whose catalogue declares one type, t.bad, of these lines
+ONE_TYPE = """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
+  <catalogue>
+    <type name="t.bad">
+{}
+    </type>
+  </catalogue>
+</fesdb>
+"""
+
 # a type with an integer parameter and typed, counted, acyclic roles, for the documents below
 COUNTED = """<?xml version="1.0" encoding="UTF-8"?>
 <fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
@@ -468,24 +479,10 @@ DOCUMENTS: dict[str, tuple[list[str], str]] = {
     <record id="c3" type="t.case">
       <link role="base" to="c1"/>
     </record>""" + END),
-    "catalogue_integer_default_a_fraction": (["t.bad.n: default 0.5 is not a whole number"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <parameter name="n" default="0.5" integer="1"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
-    "catalogue_integer_with_a_dimension": (["an integer parameter is dimensionless"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <parameter name="n" dimension="time" default="1" integer="1"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
+    "catalogue_integer_default_a_fraction": (["t.bad.n: default 0.5 is not a whole number"],
+        ONE_TYPE.format('      <parameter name="n" default="0.5" integer="1"/>@@')),
+    "catalogue_integer_with_a_dimension": (["an integer parameter is dimensionless"],
+        ONE_TYPE.format('      <parameter name="n" dimension="time" default="1" integer="1"/>@@')),
     "wrong_root": (["root element is <database>"], """<?xml version="1.0" encoding="UTF-8"?>
 <database xmlns="urn:fes:fesdb:1" format="1.0" revision="x">@@
 </database>
@@ -499,43 +496,15 @@ DOCUMENTS: dict[str, tuple[list[str], str]] = {
 {catalogue}  <table name="t">
     <record id="s1" type="t.servo">
       <parameter name="time_constant" value="0.1" un@@"""),
-    "catalogue_port_unit_not_si": (["port units are SI: write 'rad', not 'deg'"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <input name="command" unit="deg"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
-    "catalogue_feedthrough_unknown": (["output 'y' feeds through 'v', which is not an input of t.bad"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <input name="u"/>
-      <output name="y" feedthrough="v"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
-    "catalogue_bound_overflows": (["min is not a finite number: '1e309' is too large"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <parameter name="m" dimension="mass" min="1e309"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
-    "catalogue_default_wrong_shape": (["default has the wrong shape: expected a vector of 3, got a vector of 2"], """<?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="x">
-  <catalogue>
-    <type name="t.bad">
-      <parameter name="v" shape="3" default="1 2"/>@@
-    </type>
-  </catalogue>
-</fesdb>
-"""),
+    "catalogue_port_unit_not_si": (["port units are SI: write 'rad', not 'deg'"],
+        ONE_TYPE.format('      <input name="command" unit="deg"/>@@')),
+    "catalogue_feedthrough_unknown": (["output 'y' feeds through 'v', which is not an input of t.bad"],
+        ONE_TYPE.format("""      <input name="u"/>
+      <output name="y" feedthrough="v"/>@@""")),
+    "catalogue_bound_overflows": (["min is not a finite number: '1e309' is too large"],
+        ONE_TYPE.format('      <parameter name="m" dimension="mass" min="1e309"/>@@')),
+    "catalogue_default_wrong_shape": (["default has the wrong shape: expected a vector of 3, got a vector of 2"],
+        ONE_TYPE.format('      <parameter name="v" shape="3" default="1 2"/>@@')),
 }
 
 # folders: name -> {file: (fragments, text)}; the catalogue goes into a.xml
