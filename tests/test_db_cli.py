@@ -165,6 +165,21 @@ def test_diff(tmp_path):
     assert {"change": "removed", "what": "record cases", "old": "(test.cases, table sensors)", "new": ""} in changes
 
 
+def test_diff_of_the_catalogue_roles_and_integer_parameters(tmp_path):
+    from fes.db import shipped_database_dir
+
+    new = tmp_path / "fesdb"
+    shutil.copytree(shipped_database_dir(), new)
+    cat = new / "catalogue" / "scenario.xml"
+    text = cat.read_text().replace('types="scenario" max="1" acyclic="1"', 'types="scenario group" max="2"')
+    cat.write_text(text.replace('min="1" integer="1"', 'min="1"'))
+    lines = fes("db", "diff", shipped_database_dir(), new).stdout.splitlines()
+    assert "~ type scenario role extends types: ('scenario',) -> ('scenario', 'group')" in lines
+    assert "~ type scenario role extends max: 1 -> 2" in lines
+    assert "~ type scenario role extends acyclic: True -> False" in lines
+    assert "~ type scenario parameter decimation integer: True -> False" in lines
+
+
 class _Collector(HTMLParser):
     def __init__(self):
         super().__init__()
@@ -194,6 +209,13 @@ def test_doc_documents_every_element_and_type(tmp_path):
     for name in ("test.plant", "test.sensor", "test.cases", "test.document", "kg*m^2", "slug*ft^2"):
         assert name in text
     assert "required" in text  # test.plant.mass has no default
+
+
+def test_doc_gives_what_roles_take_and_integer_parameters(tmp_path):
+    assert fes("db", "doc", "-o", tmp_path).returncode == 0
+    text = (tmp_path / "index.html").read_text()
+    assert "extends (scenario; at most 1; no cycle)" in text and "member (no cycle)" in text
+    assert "dimensionless (1), integer" in text
 
 
 def test_db_without_subcommand_is_a_usage_error():

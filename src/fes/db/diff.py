@@ -117,14 +117,20 @@ def _type_changes(a: RecordType, b: RecordType) -> list[Change]:
             elif y is None:
                 out.append(Change("-", f"type {a.name} {kind} {n}"))
             else:
-                fields = [f for f in ("kind", "dimension", "shape", "unit", "feedthrough", "choices", "lower", "upper")
-                          if hasattr(x, f) and getattr(x, f) != getattr(y, f)]
+                fields = [f for f in ("kind", "dimension", "shape", "unit", "feedthrough", "choices", "lower", "upper",
+                                      "integer") if hasattr(x, f) and getattr(x, f) != getattr(y, f)]
                 if hasattr(x, "default") and not _same(*(v if v is not None else np.nan for v in (x.default, y.default))):
                     fields.append("default")
                 for f in fields:
                     out.append(Change("~", f"type {a.name} {kind} {n} {f}", str(getattr(x, f)), str(getattr(y, f))))
     for r in sorted(set(a.roles) ^ set(b.roles)):
         out.append(Change("+" if r in b.roles else "-", f"type {a.name} role {r}"))
+    for r in sorted(set(a.role_specs) & set(b.role_specs)):
+        x, y = a.role_specs[r], b.role_specs[r]
+        for f in ("types", "most", "acyclic"):
+            if getattr(x, f) != getattr(y, f):
+                out.append(Change("~", f"type {a.name} role {r} {'max' if f == 'most' else f}", str(getattr(x, f)),
+                                  str(getattr(y, f))))
     return out
 
 

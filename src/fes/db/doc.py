@@ -207,7 +207,7 @@ def write_reference(db: Database, out_dir: Path) -> Path:
         params = []
         for p in t.parameters.values():
             if p.kind == "real":
-                kind = f"{p.dimension.replace('_', ' ')} ({SI_UNIT[p.dimension]})"
+                kind = f"{p.dimension.replace('_', ' ')} ({SI_UNIT[p.dimension]})" + (", integer" if p.integer else "")
                 default = "required" if p.default is None else format_array(p.default)
                 bounds = f"[{'-inf' if p.lower is None else p.lower:}, {'inf' if p.upper is None else p.upper}]"
             else:
@@ -221,7 +221,8 @@ def write_reference(db: Database, out_dir: Path) -> Path:
         ports += [dict(name=p.name, direction="output", shape=_shape(p.shape), unit=p.unit,
                        feedthrough=" ".join(p.feedthrough) or "none", description=p.description)
                   for p in t.outputs.values()]
-        types.append(dict(name=name, description=t.description, parameters=params, ports=ports, roles=t.roles,
+        roles = [r.name + (f" ({_role_terms(r)})" if _role_terms(r) else "") for r in t.role_specs.values()]
+        types.append(dict(name=name, description=t.description, parameters=params, ports=ports, roles=roles,
                           location=str(t.location), n_records=sum(1 for r in db.records.values() if r.type == name)))
     dims = [dict(name=d, si=SI_UNIT[d], units=[UNITS[s] for s in units_of(d)]) for d in DIMENSIONS]
     env = jinja2.Environment(autoescape=True, undefined=jinja2.StrictUndefined)
@@ -234,3 +235,13 @@ def write_reference(db: Database, out_dir: Path) -> Path:
     target = out_dir / "index.html"
     target.write_text(html, encoding="utf-8")
     return target
+
+
+def _role_terms(role) -> str:
+    """What a role takes, for the reference: ``scenario; at most 1; no cycle``."""
+    terms = [" or ".join(role.types)] if role.types else []
+    if role.most is not None:
+        terms.append(f"at most {role.most}")
+    if role.acyclic:
+        terms.append("no cycle")
+    return "; ".join(terms)
