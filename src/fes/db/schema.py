@@ -93,4 +93,4 @@ def validate(src: SourceFile) -> list[Problem]:
 
 
 def _echo(message: str) -> bool:
-    return "identity-constraint" in message and "evaluate to a node" in message or "No precomputed value" in message
+    return ("identity-constraint" in message and "evaluate to a node" in message) or "No precomputed value" in message
