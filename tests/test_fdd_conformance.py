@@ -192,3 +192,26 @@ def test_alarm_classes_against_the_database():
     assert typo.status == FAIL and "no record 'act_ail_lj'" in typo.detail and "act_ail_li" in typo.detail
     odd = status("jma.act_ail_li")
     assert odd.status == INFO and "'jma' names no fault mode" in odd.detail
+
+
+def test_cli_set_on_a_badly_declared_setting_is_left_to_the_suite(tmp_path, capsys):
+    """--set on a setting the design declares wrongly (not a Setting) gives the suite's verdict on the
+    declaration, not a traceback."""
+    (tmp_path / "plain.py").write_text(
+        "import numpy as np\nfrom fes.fdd import Design\n\n"
+        "class Plain(Design):\n    name = 'plain'\n    sample_time = 0.02\n    inputs = ('cmd.y',)\n"
+        "    residuals = ('r',)\n    alarms = ('any',)\n    settings = {'th': 0.5}\n\n"
+        "    def reset(self, n_runs, settings, ctx):\n        pass\n\n"
+        "    def step(self, t, u):\n        return u[:, :1], np.zeros((len(u), 1), bool)\n")
+    code = main(["check-design", f"{tmp_path / 'plain.py'}:Plain", *db_args(), "--duration", "1", "--set", "th=1"])
+    out = capsys.readouterr().out
+    assert code == 1 and "FAIL  declarations" in out and "Setting" in out
+
+
+def test_cli_set_of_a_design_records_parameter_is_honoured(capsys):
+    """A state-space design record's sample_time is a parameter of its record type, not a design setting:
+    --set may still give it."""
+    code = main(["check-design", "d_ss", *db_args(), "--runs", "2", "--duration", "1", "--set", "sample_time=0.04s"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "sample time 0.04 s" in out

@@ -150,3 +150,18 @@ def test_cli_designs_show(capsys):
     assert "setting confirmation_time: default 0.1 s" in out
     assert main(["designs", "show", "no_such_design"]) == 2
 
+
+
+def test_an_isolated_designs_files_are_found_without_importing_it(tmp_path, monkeypatch):
+    """What a campaign hashes for an isolated design is found on the path; the design's package is not imported
+    in the driver (its __init__ here would raise)."""
+    from fes.fdd.isolation import _spec_files
+
+    (tmp_path / "team").mkdir()
+    (tmp_path / "team" / "__init__.py").write_text("raise RuntimeError('imported in the driver')\n")
+    (tmp_path / "team" / "d.py").write_text("X = 1\n")
+    (tmp_path / "mine.py").write_text("X = 1\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert _spec_files("team.d:Design", None) == ((tmp_path / "team" / "d.py").resolve(),)
+    assert _spec_files("mine.py:Design", tmp_path) == ((tmp_path / "mine.py").resolve(),)
+    assert _spec_files("local_monitor", None) == () and _spec_files("nowhere.mod:X", None) == ()

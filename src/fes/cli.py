@@ -69,11 +69,11 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # the file system's refusal (a folder where a file goes, a full disk, no permission)
         print(f"fes {args.command}: {_os_error(exc)}", file=sys.stderr)
         return 2
-    except Exception as exc:
+    except RuntimeError as exc:  # what the HDF5 library raises on a damaged file (h5py's other errors are OSError)
         if not _from_h5py(exc):
             raise  # a bug in FES: its traceback
-        print(f"fes {args.command}: an HDF5 file cannot be read ({exc}): it is damaged or not complete",
-              file=sys.stderr)
+        print(f"fes {args.command}: an HDF5 file could not be read or written ({exc}): is it damaged or not "
+              "complete?", file=sys.stderr)
         return 2
 
 

@@ -156,7 +156,10 @@ def _source_hashes(block) -> list[str]:
     if hasattr(block, "sources"):
         files = block.sources()
     else:
-        f = inspect.getsourcefile(type(block))
+        try:
+            f = inspect.getsourcefile(type(block))
+        except TypeError:  # a class without a source file (made at run time)
+            f = None
         files = [Path(f)] if f else []
     out = []
     for f in files:

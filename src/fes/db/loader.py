@@ -795,13 +795,38 @@ class _Builder:
         for q in deps:
             if q not in cyclic and state.get(q, 0) == 0:
                 visit(q)
+        # the parameters the runs draw (an uncertainty, a joint), and those that follow them
+        drawn = {f"{r.id}.{p.name}" for r in self.db.records.values() for p in r.parameters.values()
+                 if p.uncertainty is not None} | {q for r in self.db.records.values() for j in r.joints
+                                                  for q in j.parameters}
         for q in order:
             if q in failed or any(d in failed for d in deps[q]):
                 failed.add(q)
                 continue
-            if not self.evaluate(q, deps[q], where[q]):
+            if not self.evaluate(q, deps[q], where[q]) or not self.whole_draws(q, deps[q], where[q], drawn):
                 failed.add(q)
+            if any(d in drawn for d in deps[q]):
+                drawn.add(q)
         self.db.derived_order = [q for q in order if q not in failed]
+
+    def whole_draws(self, q: str, deps: list[str], loc: Location, drawn: set[str]) -> bool:
+        """Report an integer parameter that follows a drawn one whose draws need not be whole: derived from it
+        by an expression, or linked to one that is not an integer itself."""
+        rid, name = q.split(".", 1)
+        record = self.db.records[rid]
+        if not self.db.types[record.type].parameters[name].integer:
+            return True
+        for d in deps:
+            if d not in drawn:
+                continue
+            src = self.db.records[d.split(".", 1)[0]]
+            if record.parameters[name].origin == "link" and self.db.types[src.type].parameters[d.split(".", 1)[1]].integer:
+                continue
+            how = "is linked to" if record.parameters[name].origin == "link" else "is derived from"
+            self.add(loc, f"{q}: the parameter is an integer, but it {how} {d}, which the runs draw, so its draws "
+                     "could be fractions; link it to an integer parameter, or give it a choice of its own", "value")
+            return False
+        return True
 
     def evaluate(self, q: str, deps: list[str], loc: Location) -> bool:
         rid, name = q.split(".", 1)

@@ -120,7 +120,7 @@ def _check(args) -> int:
 
     probe = subject.make()
     try:
-        _check_set(args.set, probe)
+        _check_set(args.set, probe, set(db.types[record.type].parameters) if record is not None else set())
         if declaration_problems(probe) or subject.bus.refusals(probe.name, subject.record_id, probe.inputs):
             pass  # nothing to simulate: the suite reports why
         elif args.replay:
@@ -135,19 +135,25 @@ def _check(args) -> int:
     return 0 if report.passed else 1
 
 
-def _check_set(items, design) -> None:
-    """The ``--set`` settings against the design's declared ones: a name it does not declare, or a value of
-    another dimension, is the command line's mistake (exit 2), not the design's."""
+def _check_set(items, design, record_parameters=frozenset()) -> None:
+    """The ``--set`` settings against the design's declared ones (and, for a design record, its type's other
+    parameters, such as a state-space design's ``sample_time``): a name neither declares, or a value of another
+    dimension than the setting's, is the command line's mistake (exit 2), not the design's. A setting the design
+    declares wrongly is left to the suite, which reports it."""
     from ..db.catalogue import suggest
+    from ..db.units import UNITS
+    from .api import Setting
     from .conformance import parse_set
 
     declared = getattr(design, "settings", {}) or {}
     for name, dim in parse_set(items)[1].items():
-        if name not in declared:
+        if name not in declared and name not in record_parameters:
+            known = sorted({*declared, *record_parameters})
             raise UsageError(f"--set {name}: design {design.name!r} has no setting {name!r}"
-                             + (suggest(name, declared, "its settings") or
-                                f"; its settings: {', '.join(declared) or '(none)'}"))
-        spec = declared[name]
+                             + (suggest(name, known, "its settings") or f"; its settings: {', '.join(known) or '(none)'}"))
+        spec = declared.get(name)
+        if not isinstance(spec, Setting) or spec.unit not in UNITS:
+            continue
         if dim != spec.dimension:
             raise UsageError(f"--set {name}: design {design.name!r} declares it in {spec.unit} ({spec.dimension}); "
                              f"the value given is {dim}")

@@ -91,22 +91,25 @@ START_TIMEOUT = 60.0
 
 
 def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
-    """The file a design spec names (``file.py:Class``, or the module of ``module:Class``), found without
-    importing it here; none for a registered name."""
-    import importlib.util
+    """The file a design spec names (``file.py:Class``, or the module of ``module:Class``), found on the path
+    without importing anything here (the design's code runs in the worker only); none for a registered name."""
+    import os
+    import sys
 
     target = spec.rpartition(":")[0]
     if not target:
         return ()
-    if target.endswith(".py"):
+    if target.endswith(".py") or "/" in target or os.sep in target:
         p = Path(target)
         p = p if p.is_absolute() else Path(base_dir or Path.cwd()) / p
         return (p.resolve(),) if p.is_file() else ()
-    try:
-        found = importlib.util.find_spec(target)
-    except (ImportError, ValueError):
-        return ()
-    return (Path(found.origin),) if found is not None and found.origin and found.origin.endswith(".py") else ()
+    parts = target.split(".")
+    for folder in sys.path:
+        base = Path(folder or ".").joinpath(*parts)
+        for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+            if candidate.is_file():
+                return (candidate.resolve(),)
+    return ()
 
 
 class IsolatedDesign(Design):

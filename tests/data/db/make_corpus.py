@@ -456,6 +456,26 @@ DOCUMENTS: dict[str, tuple[list[str], str]] = {
         <row>2.5 1</row>
       </joint>
     </record>""" + END),
+    "integer_linked_to_a_drawn_real": (["c2.count: the parameter is an integer, but it is linked to c1.level, "
+                                        "which the runs draw"], COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="level" value="2">
+        <uncertainty distribution="uniform" low="1" high="3"/>
+      </parameter>
+    </record>
+    <record id="c2" type="t.case">
+      <link parameter="count" to="c1.level"/>@@
+    </record>""" + END),
+    "integer_derived_from_a_drawn_real": (["c2.count: the parameter is an integer, but it is derived from c1.count"],
+                                          COUNTED + """
+    <record id="c1" type="t.case">
+      <parameter name="count" value="2">
+        <uncertainty distribution="choice" values="2 4"/>
+      </parameter>
+    </record>
+    <record id="c2" type="t.case">
+      <parameter name="count" expr="c1.count / 2"/>@@
+    </record>""" + END),
     "role_link_to_the_wrong_type": (["c1: link 'servo' to 'c2': 'c2' is a t.case, but the role 'servo' of t.case takes "
                                      "a t.servo or a t.other.*"], COUNTED + """
     <record id="c1" type="t.case">
