@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import operator
 import re
 import time as _time
 from dataclasses import dataclass, field
@@ -52,6 +51,7 @@ from .. import kernels
 from ..db.units import UNITS
 from ..errors import AssemblyError, FesError, Location, Problem, raised
 from ..graph.block import Block, BlockContext, Params, RunStreams, honours_quiet, register_block
+from ..graph.engine import reader
 from .bus import Bus
 
 API_VERSION = "1.0"
@@ -518,7 +518,7 @@ class DesignBlock(Block):
         self._sources = list(design.inputs)
         self._in_ports = tuple(f"in{i + 1}" for i in range(len(self._sources)))
         #: the input dictionary's arrays in the ports' order, as a tuple (picked in C)
-        self._columns = _picker(self._in_ports)
+        self._columns = reader(self._in_ports)
         for port, sig in zip(self._in_ports, self._sources):
             self.add_input(port, (), self.bus[sig].unit, description=sig)
         # One feedthrough for every output, so the port-level schedule calls the design once per sample.
@@ -773,14 +773,6 @@ def _plain_outputs(out: tuple, n: int, n_res: int, n_alarm: int, n_est: int) -> 
 
 #: (n, 0) float64 per batch size: the estimates of a design that has none (read, never written)
 _NO_ESTIMATES: dict[int, np.ndarray] = {}
-
-
-def _picker(keys: tuple[str, ...]):
-    """``f(d) = tuple(d[k] for k in keys)``, by :func:`operator.itemgetter` where it gives a tuple (two keys or
-    more)."""
-    if len(keys) >= 2:
-        return operator.itemgetter(*keys)
-    return lambda d: tuple(d[k] for k in keys)
 
 
 def _plain_columns(columns, n: int) -> bool:

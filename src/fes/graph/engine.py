@@ -117,9 +117,10 @@ without it every output is computed."""
 _total = np.add.reduce  # (the ufunc's method: no Python wrapper, as ndarray.sum has)
 
 
-def _reader(keys: tuple) -> Callable[[dict], tuple]:
+def reader(keys: tuple) -> Callable[[dict], tuple]:
     """``sig -> tuple(sig[k] for k in keys)``, in C (:func:`operator.itemgetter`, which gives a bare value for
-    one key): some twice as fast as the comprehension, for the fused groups' 8 to 25 inputs and the log's 54."""
+    one key): some twice as fast as the comprehension, for the fused groups' 8 to 25 inputs, the log's 54 and a
+    design block's inputs."""
     if len(keys) == 1:
         get = operator.itemgetter(keys[0])
         return lambda sig: (get(sig),)
@@ -271,7 +272,7 @@ class Engine:
             fused = self._fused.get(name)
             flat = None if fused is None else self._flat_inputs(fused)
             if flat is not None:
-                updates.append((name, fused.update_flat, None, _reader(flat), self._period[name], 2))
+                updates.append((name, fused.update_flat, None, reader(flat), self._period[name], 2))
             elif fused is not None:
                 inputs = tuple(self._inputs[b.name] for b in fused.members)
                 updates.append((name, fused.update, None, inputs, self._period[name], 1))
@@ -425,7 +426,7 @@ class Engine:
     def _plan(self, calls: tuple[Call, ...]) -> list[tuple]:
         """Per call: (name, output method, state slice, inputs, (signal key, port) pairs, period, held, kind),
         kind 0 for a block, 1 for a fused group, 2 for a linear subsystem, 3 for a fused group called with flat
-        lists (inputs a reader of the signal keys, :func:`_reader`; outputs (signal key, index) pairs)."""
+        lists (inputs a reader of the signal keys, :func:`reader`; outputs (signal key, index) pairs)."""
         blocks = self.graph.blocks
         plan = []
         for c in calls:
@@ -435,7 +436,7 @@ class Engine:
                 ports = group.output_ports
                 at = {b.name: i * len(ports) for i, b in enumerate(group.members)}
                 outs = tuple(((m, p), at[m] + ports.index(p)) for m, ps in c.members for p in ps)
-                plan.append((c.block, group.output_flat, None, _reader(flat), outs, self._period[c.block], True, 3))
+                plan.append((c.block, group.output_flat, None, reader(flat), outs, self._period[c.block], True, 3))
                 continue
             if c.members:
                 linear = c.block in self.schedule.linear
@@ -669,7 +670,7 @@ class _Recorder:
 
         self.logs = _log_arrays({name: (n_runs, n_log, *shape) for name, shape in shapes.items()})
         self._keys = [split_signal(name) for name in shapes]
-        self._read = _reader(tuple(self._keys))
+        self._read = reader(tuple(self._keys))
         sizes = [n_runs * int(np.prod(shape, dtype=int)) for shape in shapes.values()]
         self._width = int(sum(sizes))
         lines = -(-self._width // self._LINE)
