@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import fnmatch
 import hashlib
-import inspect
 import json
 import platform
 import socket
@@ -153,14 +152,13 @@ def _requirements(db: Database, record) -> list[str]:
 def _source_hashes(block) -> list[str]:
     """SHA-256 of each file a design block's results depend on besides its record (its ``sources()``: the
     team's module, a filter file), or of its class's module for a design block of another kind."""
+    from ..fdd.api import source_file
+
     if hasattr(block, "sources"):
         files = block.sources()
     else:
-        try:
-            f = inspect.getsourcefile(type(block))
-        except TypeError:  # a class without a source file (made at run time)
-            f = None
-        files = [Path(f)] if f else []
+        f = source_file(type(block))
+        files = [f] if f is not None else []
     out = []
     for f in files:
         try:

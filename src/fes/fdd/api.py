@@ -669,14 +669,7 @@ class DesignBlock(Block):
         block and design classes (a team's ``.py`` file, or FES's own for a reference design) and what the
         design names in ``source_files`` (a state-space filter's ``.npz`` or ``.mat``). A campaign's
         fingerprint hashes them, so that results are not reused once one of them has changed."""
-        files = []
-        for cls in (type(self), type(self.design)):
-            try:
-                f = inspect.getsourcefile(cls)
-            except TypeError:  # a class without a source file (built in C, or made at run time)
-                f = None
-            if f:
-                files.append(Path(f))
+        files = [f for f in map(source_file, (type(self), type(self.design))) if f is not None]
         files.extend(Path(f) for f in getattr(self.design, "source_files", ()))
         return list(dict.fromkeys(files))
 
@@ -773,6 +766,15 @@ def _plain_outputs(out: tuple, n: int, n_res: int, n_alarm: int, n_est: int) -> 
 
 #: (n, 0) float64 per batch size: the estimates of a design that has none (read, never written)
 _NO_ESTIMATES: dict[int, np.ndarray] = {}
+
+
+def source_file(cls: type) -> Path | None:
+    """The file that defines ``cls``, or None for a class without one (built in C, or made at run time)."""
+    try:
+        f = inspect.getsourcefile(cls)
+    except TypeError:
+        return None
+    return Path(f) if f else None
 
 
 def _plain_columns(columns, n: int) -> bool:

@@ -93,16 +93,16 @@ START_TIMEOUT = 60.0
 def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
     """The file a design spec names (``file.py:Class``, or the module of ``module:Class``), found on the path
     without importing anything here (the design's code runs in the worker only); none for a registered name."""
-    import os
     import sys
 
-    target = spec.rpartition(":")[0]
+    from .registry import is_file_spec, spec_path
+
+    target = spec.strip().rpartition(":")[0]
     if not target:
         return ()
-    if target.endswith(".py") or "/" in target or os.sep in target:
-        p = Path(target)
-        p = p if p.is_absolute() else Path(base_dir or Path.cwd()) / p
-        return (p.resolve(),) if p.is_file() else ()
+    if is_file_spec(target):
+        p = spec_path(target, base_dir)
+        return (p,) if p.is_file() else ()
     parts = target.split(".")
     for folder in sys.path:
         base = Path(folder or ".").joinpath(*parts)

@@ -116,7 +116,7 @@ def load_design_class(spec: str, base_dir: str | Path | None = None) -> type[Des
     """
     spec = spec.strip()
     path, sep, attr = spec.rpartition(":")
-    if sep and (path.endswith(".py") or "/" in path or "\\" in path):
+    if sep and is_file_spec(path):
         return _from_file(path, attr, base_dir)
     if sep:
         try:
@@ -168,11 +168,20 @@ def base_dir_of(ctx) -> Path:
     return Path.cwd()
 
 
-def _from_file(path: str, attr: str, base_dir) -> type[Design]:
+def is_file_spec(path: str) -> bool:
+    """Whether the part of a design spec before ``:Class`` names a file (``file.py``, ``dir/file``), not a
+    module."""
+    return path.endswith(".py") or "/" in path or "\\" in path
+
+
+def spec_path(path: str, base_dir=None) -> Path:
+    """The file a file spec names, relative paths taken from ``base_dir`` (default: the working folder)."""
     p = Path(path)
-    if not p.is_absolute():
-        p = Path(base_dir or Path.cwd()) / p
-    p = p.resolve()
+    return (p if p.is_absolute() else Path(base_dir or Path.cwd()) / p).resolve()
+
+
+def _from_file(path: str, attr: str, base_dir) -> type[Design]:
+    p = spec_path(path, base_dir)
     if not p.is_file():
         raise UsageError(f"design {path}:{attr}: no such file {str(p)!r}")
     module = _import_file(str(p), p.stat().st_mtime_ns)
