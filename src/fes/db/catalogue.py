@@ -131,10 +131,15 @@ def _flag(text: str | None) -> bool:
     return text is not None and text.strip() in ("1", "true")
 
 
+def fractions(value) -> np.ndarray:
+    """The elements of ``value`` that are not whole numbers (what an integer parameter may not take)."""
+    v = np.asarray(value, dtype=float).reshape(-1)
+    return v[~(np.isfinite(v) & (v == np.round(v)))]
+
+
 def whole(value) -> bool:
     """Whether every element of ``value`` is a whole number (an integer parameter's values)."""
-    v = np.asarray(value, dtype=float)
-    return bool(np.all(np.isfinite(v) & (v == np.round(v))))
+    return fractions(value).size == 0
 
 
 def _parameter_spec(src: SourceFile, e: etree._Element, type_name: str, problems: ProblemList) -> ParameterSpec | None:

@@ -23,7 +23,7 @@ from lxml import etree
 from ..errors import DatabaseError, Location, ProblemList
 from . import distributions as dist
 from .catalogue import (ANY_UNIT, children, describe_shape, description, fit_rank, local, read_catalogue, shape_matches,
-                        suggest, whole)
+                        fractions, suggest, whole)
 from .expressions import ExpressionError, parse
 from .model import Database, JointUncertainty, Link, Parameter, Record, RecordType, Table, Uncertainty
 from .model import SourceFile as FileInfo
@@ -345,11 +345,10 @@ class _Builder:
 
     def check_whole(self, loc: Location, where: str, value, what: str) -> bool:
         """Report ``value`` of an integer parameter unless it is whole."""
-        if whole(value):
+        bad = fractions(value)
+        if not bad.size:
             return True
-        v = np.asarray(value, dtype=float).reshape(-1)
-        first = v[~(np.isfinite(v) & (v == np.round(v)))][0]
-        self.add(loc, f"{where}: {what} ({first:g}) is not a whole number (the parameter is an integer: a count, "
+        self.add(loc, f"{where}: {what} ({bad[0]:g}) is not a whole number (the parameter is an integer: a count, "
                  "a flag or an index)", "value")
         return False
 
