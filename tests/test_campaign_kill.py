@@ -16,6 +16,15 @@ from fes.cli import main
 from campaign_support import CLI_DB, ROOT, assert_same_results, run
 
 
+def _wait_for_chunks(proc, parts, n: int, timeout: float) -> None:
+    """Until the running campaign ``proc`` has written ``n`` chunks into ``parts``."""
+    deadline = time.monotonic() + timeout
+    while len(list(parts.glob("chunk-*.h5"))) < n:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the campaign made no progress"
+        time.sleep(0.05)
+
+
 def test_sigkill_then_resume_equals_the_uninterrupted_campaign(tmp_path, capsys):
     out = tmp_path / "killed.h5"
     parts = parts_dir(out)
@@ -23,12 +32,8 @@ def test_sigkill_then_resume_equals_the_uninterrupted_campaign(tmp_path, capsys)
            "--quiet", *CLI_DB]
     # its own session, so that the kill takes the driver and its workers at once, as a lost machine would
     proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 60
     try:
-        while len(list(parts.glob("chunk-*.h5"))) < 4:
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "the campaign made no progress"
-            time.sleep(0.05)
+        _wait_for_chunks(proc, parts, 4, 60)
     finally:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
@@ -81,3 +86,33 @@ def test_killed_again_and_again_at_random_moments_then_resumed(tmp_path):
     ref = tmp_path / "uninterrupted.h5"
     run("mc_slow", ref)
     assert_same_results(out, ref)
+
+
+@pytest.mark.parametrize("executor", [["--workers", "2"], ["--dask-local", "2"]], ids=["processes", "dask"])
+def test_ctrl_c_gives_one_line_keeps_the_chunks_and_resumes(executor, tmp_path, capsys):
+    """Ctrl-C at a terminal reaches the driver and every worker of its process group (local processes, and a
+    LocalCluster's): the driver's one line, exit 130, no worker's traceback, and the finished chunks kept."""
+    if executor[0] == "--dask-local":
+        pytest.importorskip("distributed")
+    out = tmp_path / "interrupted.h5"
+    parts = parts_dir(out)
+    cmd = [sys.executable, "-m", "fes.cli", "campaign", "run", "mc_slow", "-o", str(out), *executor, "--quiet",
+           *CLI_DB]
+    # its own process group, as a terminal's foreground job, and SIGINT's default action (pytest's runner
+    # may have been started with it ignored, which children would inherit)
+    proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        _wait_for_chunks(proc, parts, 2, 120)
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert err.strip().splitlines()[-1].startswith("fes campaign run: interrupted; the finished chunks are kept")
+    assert len(list(parts.glob("chunk-*.h5"))) >= 2 and not out.exists()
+    assert main(["campaign", "run", "mc_slow", "-o", str(out), "--workers", "2", "--resume", *CLI_DB]) == 0
+    assert "chunk(s) kept from before" in capsys.readouterr().out

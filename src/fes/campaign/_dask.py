@@ -3,39 +3,67 @@
 The database and plugin list reach every worker through a worker plugin: the scheduler hands it to each
 worker that joins, including one a nanny restarts after a crash, so a worker's death never loses the data the
 other chunks need (scattered data would be lost with the last worker holding it).
+
+A scheduler may serve several campaigns at once (two drivers, two terminals): each campaign's plugin has a
+name of its own, the payload is kept under it, and each task names the payload it runs with.
 """
 
 from __future__ import annotations
 
+import os
 import pickle
+import socket
+import threading
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
-#: what the plugin installed in this worker process: the unpickled payload
+#: what the plugins installed in this worker process: plugin name -> the unpickled payload
 STATE: dict = {}
+#: one chunk at a time in a worker process: a worker with several threads would run two chunks at once, which
+#: only compete for the interpreter (a chunk's Python holds it) and share the lazy imports and JIT caches
+_ONE_CHUNK = threading.Lock()
 
 
 class CampaignPayload(WorkerPlugin):
-    """Installs a campaign's :class:`~fes.campaign.executors.WorkerPayload` in each worker."""
+    """Installs a campaign's :class:`~fes.campaign.executors.WorkerPayload` in each worker, under ``name``."""
 
-    name = "fes-campaign"
     idempotent = False
 
-    def __init__(self, payload: bytes):
+    def __init__(self, payload: bytes, name: str):
+        from .. import __version__
+
         self.payload = payload
+        self.name = name
+        self.version = __version__
 
     def setup(self, worker) -> None:
+        from .. import __version__
+        from ..errors import FesError
         from ..graph.block import registered_types
         from .worker import import_plugins
 
+        where = f"on the Dask worker {socket.gethostname()} (working directory {os.getcwd()})"
+        if __version__ != self.version:  # the same campaign gives the same bits only with the same FES
+            raise FesError(f"{where}: FES {__version__}, the driver's is {self.version}; install the same version")
         payload = pickle.loads(self.payload)
-        import_plugins(payload.plugins)
+        try:
+            import_plugins(payload.plugins)
+        except FesError as exc:  # where it failed: this worker, not the driver
+            raise FesError(f"{where}: {exc}") from None
         registered_types()
-        STATE["payload"] = payload
+        STATE[self.name] = payload
+
+    def teardown(self, worker) -> None:
+        STATE.pop(self.name, None)
 
 
-def run_chunk(task):
-    """Runs on a Dask worker: simulate one chunk with the installed database."""
+def run_chunk(task, name: str):
+    """Runs on a Dask worker: simulate one chunk with the database the plugin ``name`` installed."""
+    from ..errors import FesError
     from .worker import run_task
 
-    return run_task(STATE["payload"].db, task)
+    if name not in STATE:  # a worker that joined later and failed the plugin's setup (another FES, a plugin)
+        raise FesError(f"the Dask worker {socket.gethostname()} has not installed the campaign: its set-up failed "
+                       "(the worker's log says why)")
+    with _ONE_CHUNK:
+        return run_task(STATE[name].db, task)

@@ -22,7 +22,11 @@ import multiprocessing
 import multiprocessing.connection
 import os
 import pickle
+import signal
+import sys
 import tempfile
+import threading
+import uuid
 from dataclasses import dataclass, field, replace
 from typing import Iterable, Iterator
 
@@ -54,6 +58,22 @@ def pinned_threads():
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+
+
+@contextlib.contextmanager
+def interrupts_ignored():
+    """Ignore Ctrl-C (SIGINT) while processes are started: they inherit the disposition, and Python leaves an
+    ignored SIGINT ignored. For a LocalCluster's workers, which are in the driver's process group, so a Ctrl-C
+    at the terminal reaches them too: each would print a traceback of its own, where the driver says once that
+    it was interrupted and closes the cluster, which stops them. (Only the main thread may set a handler.)"""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    saved = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:  # (None: a handler not set from Python, which cannot be put back; the default then)
+        signal.signal(signal.SIGINT, signal.SIG_DFL if saved is None else saved)
 
 
 def default_workers() -> int:
@@ -323,6 +343,13 @@ class ProcessExecutor(Executor):
 
 # -- Dask -------------------------------------------------------------------------------------------------
 
+class ClusterError(FesError):
+    """The cluster failed the campaign (a lost scheduler), not the campaign's runs: the chunks finished so far
+    are kept for ``--resume``."""
+
+    exit_code = 1
+
+
 class DaskExecutor(Executor):
     """Dask distributed: a running scheduler (``tcp://HOST:PORT``) or a LocalCluster of ``local_workers``.
 
@@ -347,6 +374,7 @@ class DaskExecutor(Executor):
         self.workers = local_workers or 0
         self._cluster = None
         self._client = None
+        self._plugin = None
 
     def start(self, payload: WorkerPayload) -> None:
         import logging
@@ -358,19 +386,26 @@ class DaskExecutor(Executor):
             if self.local_workers < 1:
                 raise UsageError(f"--dask-local needs at least 1 worker, got {self.local_workers}")
             dask.config.set({"distributed.scheduler.allowed-failures": self.max_attempts - 1})
-            with pinned_threads():
+            with pinned_threads(), interrupts_ignored():
                 self._cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1, processes=True,
-                                             dashboard_address=None, silence_logs=logging.ERROR)
+                                             dashboard_address=":0", silence_logs=logging.ERROR)
             self._client = Client(self._cluster)
         else:
             try:
                 self._client = Client(self.scheduler, timeout=10)
             except (OSError, TimeoutError, ValueError) as exc:
                 raise UsageError(f"cannot connect to the Dask scheduler at {self.scheduler}: {exc}") from None
-            self.workers = max(1, len(self._client.scheduler_info().get("workers", {})))
+            joined = len(self._client.scheduler_info().get("workers", {}))
+            if not joined:
+                print(f"fes: no worker has joined the Dask scheduler at {self.scheduler} yet; the campaign starts "
+                      "when one does (Ctrl-C stops it)", file=sys.stderr)
+            self.workers = max(1, joined)
         from ._dask import CampaignPayload
 
-        self._client.register_plugin(CampaignPayload(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL)))
+        # a name of this campaign's own: another campaign on the same scheduler installs its own payload
+        self._plugin = f"fes-campaign-{uuid.uuid4().hex}"
+        self._client.register_plugin(CampaignPayload(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL),
+                                                     self._plugin))
 
     def map(self, tasks: Iterable) -> Iterator:
         from distributed import as_completed
@@ -379,12 +414,16 @@ class DaskExecutor(Executor):
         from .worker import ChunkResult
 
         source = iter(tasks)
-        window = max(2, 2 * self.workers)
         futures = {}
+
+        def window():  # two chunks in flight per worker, as many as have joined by now (a cluster that scales)
+            if self._cluster is None:
+                self.workers = max(1, len(self._client.scheduler_info().get("workers", {})), self.workers)
+            return max(2, 2 * self.workers)
 
         def submit(n):
             for task in source:
-                fut = self._client.submit(run_chunk, task, pure=False, retries=0)
+                fut = self._client.submit(run_chunk, task, self._plugin, pure=False, retries=0)
                 futures[fut.key] = task
                 pending.add(fut)
                 n -= 1
@@ -392,20 +431,23 @@ class DaskExecutor(Executor):
                     return
 
         pending = as_completed()
-        submit(window)
+        submit(window())
         for fut in pending:
             task = futures.pop(fut.key)
             try:
                 result = fut.result()
-            except Exception as exc:  # KilledWorker after the allowed failures, or a lost connection
-                if type(exc).__name__ == "KilledWorker":
-                    result = ChunkResult.failed(task, "the Dask worker died running this chunk, on every try "
-                                                "(KilledWorker)", attempts=self.max_attempts)
-                else:
-                    result = ChunkResult.failed(task, f"Dask could not run this chunk ({type(exc).__name__}: "
-                                                f"{exc})")
+            except Exception as exc:
+                if type(exc).__name__ != "KilledWorker":
+                    # a chunk's own failures come back as its results (worker.run_task): this is Dask's, a lost
+                    # scheduler or connection, which says nothing of the runs: stop, the finished chunks kept
+                    first = (str(exc).splitlines() or [""])[0]
+                    raise ClusterError(f"the Dask cluster stopped serving the campaign ({type(exc).__name__}: "
+                                       f"{first})") from None
+                tries = getattr(exc, "allowed_failures", self.max_attempts - 1) + 1  # the scheduler's setting
+                result = ChunkResult.failed(task, f"the Dask worker died running this chunk, on each of {tries} "
+                                            "tries (KilledWorker)", attempts=tries)
             fut.release()
-            submit(1)
+            submit(max(1, window() - len(futures)))
             yield result
 
     def describe(self) -> dict:
@@ -414,6 +456,9 @@ class DaskExecutor(Executor):
 
     def close(self) -> None:
         if self._client is not None:
+            if self._plugin is not None and self._cluster is None:  # a scheduler that others go on using
+                with contextlib.suppress(Exception):  # (a lost scheduler: nothing to take back)
+                    self._client.unregister_worker_plugin(self._plugin)
             self._client.close()
         if self._cluster is not None:
             self._cluster.close()

@@ -487,6 +487,10 @@ def run_task(db, task: ChunkTask) -> ChunkResult:
         return ChunkResult.failed(task, describe_exception(exc), worker=worker_label())
 
 
+#: module name -> the SHA-256 of the plugin file it was imported from
+_PLUGIN_DIGESTS: dict[str, str] = {}
+
+
 def import_plugins(plugins: Sequence[str]) -> None:
     """Import modules (``package.module``) or files (``path/to/blocks.py``) that register blocks or designs.
 
@@ -497,14 +501,22 @@ def import_plugins(plugins: Sequence[str]) -> None:
     import importlib.util
     import sys
 
+    from ..fdd.registry import is_file_spec
+
     for item in plugins:
-        if item.endswith(".py") or os.sep in item or "/" in item:
+        if is_file_spec(item):
             path = os.path.realpath(item)
             if not os.path.isfile(path):
                 raise FesError(f"plugin {item!r}: no such file")
             name = "fes_plugin_" + hashlib.sha1(path.encode()).hexdigest()[:12]
+            with open(path, "rb") as f:
+                digest = hashlib.sha256(f.read()).hexdigest()
             if name in sys.modules:
+                if _PLUGIN_DIGESTS.get(name, digest) != digest:  # its blocks are registered: no second import
+                    raise FesError(f"plugin {item!r} has changed since this process imported it; restart it "
+                                   "(a Dask worker keeps the modules it imported)")
                 continue
+            _PLUGIN_DIGESTS[name] = digest
             spec = importlib.util.spec_from_file_location(name, path)
             module = importlib.util.module_from_spec(spec)
             sys.modules[name] = module
