@@ -41,7 +41,7 @@ def test_benchmark_says_which_designs_failed_and_does_not_rank_them_clean(tmp_pa
     out = tmp_path / "faults"
     assert main(["benchmark", *campaign_support.CLI_DB, "--serial", "--campaign", "toy_faults", "-o", str(out)]) == 0
     captured = capsys.readouterr()
-    assert "design det_fail failed in 9 of its 9 runs, which are not scored; the first:" in captured.err
+    assert "design det_fail failed in 9 of its 9 runs (not scored); the first:" in captured.err
     assert "deliberate failure" in captured.err and "design det_nan failed in 1 of its 9 runs" in captured.err
     board = json.loads((out / "fom.json").read_text())["leaderboard"]
     assert board[0]["design"] == "det" and board[0]["clean"]
@@ -86,3 +86,19 @@ def test_default_campaign_choice():
 
     with pytest.raises(UsageError, match="no assessment campaign"):
         default_campaign(load(DB_PATHS[:1]))
+
+
+def test_benchmark_on_dask_gives_the_serial_figures(tmp_path, capsys):
+    """--dask-local (and --scheduler, the same executor): the campaign on Dask, the same figures of merit."""
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    assert main(["benchmark", *CLI_DB, "--serial", "-o", str(tmp_path / "serial"), "--quiet"]) == 0
+    assert main(["benchmark", *CLI_DB, "--dask-local", "2", "-o", str(tmp_path / "dask"), "--quiet"]) == 0
+    serial, dask = (json.loads((tmp_path / d / "fom.json").read_text()) for d in ("serial", "dask"))
+
+    def figures(doc):  # all but the measured time per step
+        return ([(e["design"], e["missed"], e["false_alarm_runs"], e["mean_detection_time_s"])
+                 for e in doc["leaderboard"]], [d["scenarios"] for d in doc["designs"]])
+
+    assert figures(dask) == figures(serial) and dask["n_runs"] == serial["n_runs"] > 0
+    assert main(["benchmark", *CLI_DB, "--serial", "--dask-local", "2", "-o", str(tmp_path / "x")]) == 2
+    assert "choose one of --serial, --workers, --scheduler and --dask-local" in capsys.readouterr().err

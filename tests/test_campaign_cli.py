@@ -42,9 +42,12 @@ def test_run_prints_a_summary_and_status_reads_it(results, capsys, tmp_path):
 
 def test_run_names_the_designs_that_failed(capsys, tmp_path):
     assert main(["campaign", "run", "toy_faults", "-o", str(tmp_path / "f.h5"), "--serial", *CLI_DB]) == 0
-    out = capsys.readouterr().out
-    assert "design det_fail failed in 9 of its 9 runs (not scored); the first: design 'det_fail' failed" in out
-    assert "design det_nan failed in 1 of its 9 runs" in out and "design det failed" not in out
+    captured = capsys.readouterr()
+    assert "runs (" in captured.out and "failed in" not in captured.out  # the summary on stdout, the failures apart
+    err = captured.err
+    assert ("fes campaign run: design det_fail failed in 9 of its 9 runs (not scored); the first: design 'det_fail' "
+            "failed") in err
+    assert "design det_nan failed in 1 of its 9 runs" in err and "design det failed" not in err
 
 
 def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
@@ -129,3 +132,33 @@ def test_dask_is_imported_only_when_asked():
             "print(any(m == 'distributed' or m.startswith('distributed.') for m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_a_plugin_changed_since_this_process_imported_it_is_refused(tmp_path):
+    """A long-lived process (a Dask worker) keeps the blocks a plugin registered; an edited plugin is refused
+    rather than silently run with its old code."""
+    from fes.campaign.worker import import_plugins
+    from fes.errors import FesError
+
+    plugin = tmp_path / "counter.py"
+    plugin.write_text("VALUE = 1\n")
+    import_plugins([str(plugin)])
+    import_plugins([str(plugin)])  # the same file again: nothing to do
+    plugin.write_text("VALUE = 2\n")
+    with pytest.raises(FesError, match="has changed since this process imported it"):
+        import_plugins([str(plugin)])
+
+
+def test_paths_are_made_absolute_for_a_scheduler_s_workers(tmp_path, monkeypatch):
+    import argparse
+
+    from fes.campaign.cli import absolute_paths_for_scheduler
+
+    monkeypatch.chdir(tmp_path)
+    tmp_path = tmp_path.resolve()
+    args = argparse.Namespace(db=["mine.xml"], plugin=["blocks.py", "my_package.blocks"],
+                              design=["my_monitor.py:JamMonitor", "hinf_global", "pkg.mod:Cls"])
+    absolute_paths_for_scheduler(args)
+    assert args.db == [str(tmp_path / "mine.xml")]
+    assert args.plugin == [str(tmp_path / "blocks.py"), "my_package.blocks"]
+    assert args.design == [f"{tmp_path / 'my_monitor.py'}:JamMonitor", "hinf_global", "pkg.mod:Cls"]

@@ -182,3 +182,90 @@ def test_workers_run_with_blas_threads_pinned_to_one(tmp_path, monkeypatch):
     for env in seen:
         assert env == {k: "1" for k in THREAD_VARIABLES}
     assert {k: os.environ.get(k) for k in THREAD_VARIABLES} == before  # the driver's own are left alone
+
+
+def test_two_campaigns_on_one_scheduler_keep_their_own_databases(serial, tmp_path):
+    """A scheduler serving two drivers: each campaign's chunks run with its own database. A second campaign
+    starts on the same workers after the first one's first chunk (its command at 0.7 Hz, not 0.5)."""
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    from distributed import LocalCluster
+
+    from fes.campaign.executors import WorkerPayload
+    from fes.db import load
+
+    from campaign_support import DATA, DB_PATHS
+
+    other_xml = tmp_path / "toy.xml"
+    other_xml.write_text((DATA / "toy.xml").read_text().replace('value="0.5" unit="Hz"', 'value="0.7" unit="Hz"'))
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+        other = DaskExecutor(scheduler=cluster.scheduler_address)
+
+        class Interleaved(DaskExecutor):
+            def map(self, tasks):
+                results = super().map(tasks)
+                yield next(results)
+                other.start(WorkerPayload(load([DB_PATHS[0], str(other_xml)]), (PLUGIN,)))
+                yield from results
+
+        out = tmp_path / "shared.h5"
+        try:
+            run("toy_mc", out, executor=Interleaved(scheduler=cluster.scheduler_address))
+        finally:
+            other.close()
+    assert_same_results(serial, out)
+
+
+def test_a_lost_scheduler_stops_the_campaign_with_its_chunks_kept(serial, tmp_path):
+    """The scheduler gone after the first chunk: a ClusterError (exit 1 on the command line), no chunk recorded
+    as failed, and --resume on another cluster completes the campaign to the same results."""
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    from distributed import LocalCluster
+
+    from fes.campaign.executors import ClusterError
+
+    cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0")
+
+    class Lost(DaskExecutor):
+        def map(self, tasks):
+            results = super().map(tasks)
+            yield next(results)
+            cluster.close()
+            yield from results
+
+    out = tmp_path / "lost.h5"
+    with pytest.raises(ClusterError, match="the Dask cluster stopped serving the campaign"):
+        run("toy_mc", out, executor=Lost(scheduler=cluster.scheduler_address))
+    shards = sorted(parts_dir(out).glob("chunk-*.h5"))
+    assert len(shards) == 1 and not out.exists()
+    summary = run("toy_mc", out, executor=SerialExecutor(), resume=True)
+    assert summary.counts == {"ok": 14}
+    assert_same_results(serial, out)
+
+
+def test_a_worker_with_another_fes_refuses_the_campaign_and_an_empty_cluster_is_said(capsys):
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    import pickle
+
+    from distributed import LocalCluster
+
+    from fes.campaign._dask import CampaignPayload
+    from fes.campaign.executors import WorkerPayload
+    from fes.errors import FesError
+
+    from campaign_support import toy_db
+
+    plugin = CampaignPayload(pickle.dumps(WorkerPayload(toy_db(), (PLUGIN,))), "fes-campaign-test")
+    plugin.version = "0.0.1"  # what a driver of another version would send
+    with pytest.raises(FesError, match=r"FES .*, the driver's is 0\.0\.1; install the same version"):
+        plugin.setup(None)
+    from fes.campaign._dask import run_chunk
+
+    with pytest.raises(FesError, match="has not installed the campaign: its set-up failed"):
+        run_chunk(None, "fes-campaign-test")  # what a task then meets on that worker
+
+    with LocalCluster(n_workers=0, processes=True, dashboard_address=":0") as cluster:
+        executor = DaskExecutor(scheduler=cluster.scheduler_address)
+        executor.start(WorkerPayload(toy_db(), (PLUGIN,)))
+        executor.close()
+    assert "no worker has joined the Dask scheduler" in capsys.readouterr().err

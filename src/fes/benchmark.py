@@ -59,6 +59,11 @@ def register(sub) -> None:
     p.add_argument("--workers", type=int, default=None, metavar="N",
                    help="worker processes, for the simulation and for drawing the report (default: one per core)")
     p.add_argument("--serial", action="store_true", help="simulate and draw the report in this process")
+    p.add_argument("--scheduler", default=None, metavar="ADDR",
+                   help="simulate on a running Dask scheduler, tcp://HOST:PORT (needs fes[dask]); the report is "
+                        "drawn here")
+    p.add_argument("--dask-local", type=int, default=None, metavar="N",
+                   help="simulate on a Dask LocalCluster of N worker processes (needs fes[dask])")
     p.add_argument("-o", "--output", default="fes-report", metavar="DIR", help="folder to write (default fes-report)")
     add_db_option(p)
     p.add_argument("--plugin", action="append", default=[], metavar="MODULE|FILE.py",
@@ -68,10 +73,11 @@ def register(sub) -> None:
 
 
 def _benchmark(args) -> int:
-    from .campaign.executors import make_executor
+    from .campaign.cli import absolute_paths_for_scheduler
+    from .campaign.executors import ClusterError, make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
-    from .campaign.store import failed_designs, parts_dir
+    from .campaign.store import design_failure_lines, parts_dir
     from .campaign.worker import import_plugins
     from .db import load
     from .fdd.registry import designs_from_arguments
@@ -81,6 +87,10 @@ def _benchmark(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {args.workers}")
     t0 = time.perf_counter()
+    if args.scheduler:
+        absolute_paths_for_scheduler(args)
+    executor = make_executor(workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,
+                             serial=args.serial)  # (the options' combinations refused before any work)
     say = (lambda *a: None) if args.quiet else (lambda *a: print(*a, file=sys.stderr))
     import_plugins(args.plugin)
     db = load(args.db)
@@ -89,13 +99,9 @@ def _benchmark(args) -> int:
     else:
         cid, why = default_campaign(db)
     spec = CampaignSpec.from_db(db, cid)
-    if args.compare and not args.design:
-        raise UsageError("--compare scores the --design ones beside the campaign's own: give --design")
-    if args.design:
-        designs = designs_from_arguments(db, args.design, bus=args.bus, like=spec.designs)
-        if args.compare:
-            designs = tuple(dict.fromkeys(spec.designs + designs))
-        spec = dataclasses.replace(spec, designs=designs)
+    if args.design or args.compare:
+        spec = dataclasses.replace(spec, designs=designs_from_arguments(db, args.design or [], bus=args.bus,
+                                                                        like=spec.designs, compare=args.compare))
     if not spec.designs:
         raise UsageError(f"campaign {cid!r} links no design; give designs with --design NAME")
     out = Path(args.output)
@@ -108,14 +114,14 @@ def _benchmark(args) -> int:
     resume = results.exists() or parts_dir(results).exists()
     say(f"fes benchmark: campaign {cid} ({why}, purpose {spec.purpose}), designs: {', '.join(spec.designs)}"
         + (f"; reusing {results}" if resume else ""))
-    executor = make_executor(workers=args.workers, serial=args.serial)
     try:
         summary = run_campaign(db, spec, results, executor=executor, resume=resume,
                                progress=False if args.quiet else None, plugins=args.plugin, db_paths=args.db)
-    except KeyboardInterrupt:
-        print(f"fes benchmark: interrupted; finished chunks are kept in {parts_dir(results)}; run the same command "
+    except (KeyboardInterrupt, ClusterError) as exc:  # stopped from outside the runs: what is done is kept
+        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else str(exc)
+        print(f"fes benchmark: {why}; finished chunks are kept in {parts_dir(results)}; run the same command "
               "again to complete the campaign", file=sys.stderr)
-        return 130
+        return 130 if isinstance(exc, KeyboardInterrupt) else exc.exit_code
     except FesError as exc:
         if made and not any(out.iterdir()):  # refused before anything was written: no empty folder left behind
             out.rmdir()
@@ -133,9 +139,8 @@ def _benchmark(args) -> int:
         board = a.document["leaderboard"]
         best = board[0] if board else None
         print(f"{results}\n{files.fom_json}\n{files.html}\n{files.pdf}")
-        for name, failed, runs, first in failed_designs(a.results.designs, a.results.run_designs):
-            print(f"fes benchmark: design {name} failed in {failed} of its {runs} runs, which are not scored; "
-                  f"the first: {first}", file=sys.stderr)
+        for line in design_failure_lines(a.results.designs, a.results.run_designs):
+            print(f"fes benchmark: {line}", file=sys.stderr)
         if best is not None:
             record = ("no missed detection, no false alarm" if best["clean"] else
                       f"{best['missed']} missed detection(s), {best['false_alarm_runs']} false-alarm run(s)"

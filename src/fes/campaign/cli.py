@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
@@ -39,8 +40,9 @@ def register(sub) -> None:
     where.add_argument("--dask-local", type=int, default=None, metavar="N",
                        help="start a Dask LocalCluster of N worker processes (needs fes[dask])")
     r.add_argument("--resume", action="store_true", help="complete an interrupted campaign (keeps finished chunks)")
-    r.add_argument("--max-attempts", type=int, default=3, metavar="K",
-                   help="tries of a chunk whose worker dies before it is recorded as failed (default 3)")
+    r.add_argument("--max-attempts", type=int, default=None, metavar="K",
+                   help="tries of a chunk whose worker dies before it is recorded as failed (default 3; on a "
+                        "Dask scheduler, its own allowed-failures setting)")
     r.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     add_design_arguments(r)
     add_db_option(r)
@@ -76,42 +78,62 @@ def register(sub) -> None:
 
 def _run(args) -> int:
     from ..db import load
-    from .executors import make_executor
+    from .executors import ClusterError, make_executor
     from .runner import run_campaign
-    from .store import ResultsFile, failed_designs, parts_dir
+    from .store import ResultsFile, design_failure_lines, parts_dir
 
     output_file(args.output, keep_results=False)  # not a folder, its folder made: before the campaign
     if args.max_attempts is not None and args.max_attempts < 1:
         raise UsageError(f"--max-attempts must be at least 1, got {args.max_attempts}")
+    if args.max_attempts is not None and args.scheduler:
+        print("fes campaign run: --max-attempts applies to local workers; on a Dask scheduler its own setting "
+              "distributed.scheduler.allowed-failures decides how often a chunk is tried again", file=sys.stderr)
+    attempts = 3 if args.max_attempts is None else args.max_attempts
+    if args.scheduler:
+        absolute_paths_for_scheduler(args)
     db = load(args.db)
     campaign = args.campaign
-    if args.design:
+    if args.design or args.compare:
         import dataclasses
 
         from ..fdd.registry import designs_from_arguments
         from .spec import CampaignSpec
 
         spec = CampaignSpec.from_db(db, args.campaign)
-        designs = designs_from_arguments(db, args.design, bus=args.bus, like=spec.designs)
-        if args.compare:
-            designs = tuple(dict.fromkeys(spec.designs + designs))
-        campaign = dataclasses.replace(spec, designs=designs)
+        campaign = dataclasses.replace(spec, designs=designs_from_arguments(
+            db, args.design or [], bus=args.bus, like=spec.designs, compare=args.compare))
     executor = make_executor(workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,
-                             serial=args.serial, max_attempts=args.max_attempts)
+                             serial=args.serial, max_attempts=attempts)
     try:
         summary = run_campaign(db, campaign, args.output, executor=executor, resume=args.resume,
                                progress=False if args.quiet else None, plugins=args.plugin, db_paths=args.db,
-                               max_attempts=args.max_attempts)
-    except KeyboardInterrupt:
-        print(f"fes campaign run: interrupted; the finished chunks are kept in {parts_dir(args.output)}; "
+                               max_attempts=attempts)
+    except (KeyboardInterrupt, ClusterError) as exc:  # stopped from outside the runs: what is done is kept
+        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else str(exc)
+        print(f"fes campaign run: {why}; the finished chunks are kept in {parts_dir(args.output)}; "
               f"complete the campaign with the same command and --resume", file=sys.stderr)
-        return 130
+        return 130 if isinstance(exc, KeyboardInterrupt) else exc.exit_code
     if not args.quiet:
         print(summary.line())
         res = ResultsFile(summary.output)
-        for name, failed, runs, first in failed_designs(res.designs, res.run_designs):
-            print(f"design {name} failed in {failed} of its {runs} runs (not scored); the first: {first}")
+        for line in design_failure_lines(res.designs, res.run_designs):
+            print(f"fes campaign run: {line}", file=sys.stderr)
     return 0
+
+
+def absolute_paths_for_scheduler(args) -> None:
+    """Relative paths as absolute ones: a Dask scheduler's workers run in folders of their own, where a plugin
+    file, a design file or a record's file given relative to this folder would not be found (they must be at
+    the same paths on the workers' machines)."""
+    from ..fdd.registry import is_file_spec, spec_path
+
+    args.db = [str(Path(p).resolve()) for p in args.db] if args.db else args.db
+    args.plugin = [str(spec_path(p)) if is_file_spec(p) else p for p in (args.plugin or [])]
+    designs = []
+    for spec in args.design or []:
+        path, sep, attr = spec.rpartition(":")
+        designs.append(f"{spec_path(path)}{sep}{attr}" if sep and is_file_spec(path) else spec)
+    args.design = designs or args.design
 
 
 def _list(args) -> int:

@@ -650,6 +650,13 @@ def failed_designs(designs: dict, run_designs: dict) -> list[tuple[str, int, int
     return out
 
 
+def design_failure_lines(designs: dict, run_designs: dict) -> list[str]:
+    """One line per design that failed in some of its runs (:func:`failed_designs`), as `fes campaign run` and
+    `fes benchmark` print them."""
+    return [f"design {name} failed in {failed} of its {runs} runs (not scored); the first: {first}"
+            for name, failed, runs, first in failed_designs(designs, run_designs)]
+
+
 def _examples(runs: dict, limit: int = 5) -> list[dict]:
     bad = np.flatnonzero((runs["status"] != "ok") & (runs["status"] != "pending"))
     return [{"run": int(runs["run"][i]), "scenario": str(runs["scenario"][i]), "status": str(runs["status"][i]),
