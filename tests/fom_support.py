@@ -179,7 +179,7 @@ def run_toy(campaign, output, **kw):
                         plugins=[TOY_BLOCKS], db_paths=DB_PATHS, **kw)
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=None)  # every campaign once: a rerun would differ in its timestamps
 def toy_results(campaign="fom_toy_mc"):
     """A results file of the toy campaign, run once per test session (in a temporary folder)."""
     import tempfile
@@ -190,7 +190,7 @@ def toy_results(campaign="fom_toy_mc"):
     return out
 
 
-@lru_cache(maxsize=2)
+@lru_cache(maxsize=None)
 def toy_report(campaign="fom_toy_mc"):
     """The report of :func:`toy_results`, built once per test session: (ReportFiles, folder)."""
     import tempfile

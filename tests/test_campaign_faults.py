@@ -171,5 +171,7 @@ def test_dask_reruns_the_chunk_of_a_dead_worker_then_records_it_failed(tmp_path)
     run("mc_kill_always", out, executor=DaskExecutor(local_workers=2, max_attempts=2))
     runs = ResultsFile(out).runs
     bad = runs["chunk"] == runs["chunk"][runs["case"] == 3][0]
-    assert set(runs["error"][bad]) == {"the Dask worker died running this chunk, on every try (KilledWorker)"}
+    # the tries the scheduler allowed (its allowed-failures, set from max_attempts on a LocalCluster)
+    assert set(runs["error"][bad]) == {"the Dask worker died running this chunk, on each of 2 tries (KilledWorker)"}
     assert set(runs["status"][bad]) == {"failed"} and set(runs["status"][~bad]) == {"ok"}
+    assert set(runs["attempts"][bad]) == {2}

@@ -9,6 +9,7 @@ import pytest
 
 from fes.fom.assessment import assess
 from fes.fom.events import context, score_design
+from fes.fom.faults import EXCITATION_UNKNOWN
 from fes.fom.results import ResultsError, load
 
 from fom_support import DEG, actuator, design, fault, pulse, requirement, scenario, write_results
@@ -246,10 +247,22 @@ def test_excitation_from_the_command_trace(tmp_path):
 
 
 def test_excitation_unknown_without_the_command(tmp_path):
-    sc = scenario("jam", 1, members=[actuator(), fault("f", onset=10.0)])
-    a = assess(write_results(tmp_path / "u.h5", [sc], [design("mon")]))
-    assert np.isnan(a.context.excited[0])
+    """Unknown (the command not logged) is told apart from not applicable (a runaway excites itself) and from
+    known, per scenario and in the design's totals."""
+    t = np.arange(0, 20.01, 0.1)
+    unknown = scenario("jam", 1, members=[actuator(), fault("f", onset=10.0)])
+    known = scenario("jam_logged", 2, duration=20.0, members=[actuator(), fault("f", onset=10.0)],
+                     traces={"fcl.x_cmd": np.full((2, len(t)), 0.1)}, time=t)
+    runaway = scenario("run", 2, members=[actuator(), fault("g", type="fault.actuator.runaway", onset=10.0,
+                                                               rate=10 * DEG)])
+    a = assess(write_results(tmp_path / "u.h5", [unknown, known, runaway], [design("mon")]))
+    assert a.context.excited[0] == EXCITATION_UNKNOWN
+    assert list(a.context.excited[1:3]) == [0.0, 0.0] and np.isnan(a.context.excited[3:]).all()
     assert any("excitation unknown" in n for n in a.document["notes"])
+    d = a.document["designs"][0]
+    assert [d["scenarios"][s]["excitation_unknown_runs"] for s in ("jam", "jam_logged", "run")] == [1, 0, 0]
+    assert d["totals"]["excitation_unknown_runs"] == 1
+    assert [r["excited"] for r in a.per_run("mon")] == [None, False, False, None, None]
 
 
 def test_bad_files_are_clear_errors(tmp_path):
@@ -279,3 +292,21 @@ def test_edges_exactly_at_the_masking_time(tmp_path):
     dr = assess(write_results(tmp_path / "m.h5", [sc], [design("mon")], ev)).runs["mon"]
     assert list(dr.false_alarms) == [0, 1, 0, 0, 0]
     assert dr.detected[4] and dr.detection_time[4] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_requirement_without_a_masking_time_takes_the_campaign_s(tmp_path):
+    """req_disturbance gives no masking time (the catalogue's default fills the record): the campaign's applies,
+    100 s for the B747's filters; req_jamming's own 5 s stays."""
+    from fes.campaign.spec import record_to_dict
+    from fes.db import load
+    from fes.fom.requirements import from_record
+
+    db = load()
+    disturbance, jamming = (from_record(record_to_dict(db[r])) for r in ("req_disturbance", "req_jamming"))
+    assert disturbance.masking_time is None and disturbance.disturbance
+    assert jamming.masking_time == 5.0
+    stored = record_to_dict(db["req_disturbance"])["parameters"]["masking_time"]
+    sc = scenario("gust", 2, requirements=[requirement("req_disturbance", disturbance=1.0)])
+    sc["requirements"][0]["parameters"]["masking_time"] = stored
+    a = assess(write_results(tmp_path / "m.h5", [sc], [design("mon")], masking_time=100.0))
+    assert list(a.context.t_mask) == [100.0, 100.0]

@@ -82,3 +82,41 @@ def test_leaderboard_order_of_criteria():
     # (a run in which the design failed counts as one violation: it was not scored, so it cannot be clean)
     assert [x["design"] for x in board] == ["timed", "small", "big", "unknown_cost", "slow_clean", "failed_once",
                                             "fast_but_missed", "fa1", "fa2", "failed_twice"]
+
+
+def test_runs_of_a_fault_the_design_does_not_address_are_not_missed(doc):
+    """The lateral design's jam_x runs: not missed, in no detection figure, its false alarms still counted."""
+    lateral = next(d for d in doc["designs"] if d["id"] == "lateral")
+    st = lateral["scenarios"]["jam_x"]
+    assert st["faulty_runs"] == N and st["addressed_runs"] == 0 and not st["applicable"]
+    assert (st["missed_detections"]["k"], st["missed_detections"]["n"]) == (0, 0)
+    assert st["detection_time_s"]["n"] == 0
+    assert lateral["totals"]["missed_detections"]["n"] == 0 and lateral["totals"]["addressed_runs"] == 0
+    assert lateral["totals"]["false_alarm_runs"]["n"] == 2 * N
+    fast = next(d for d in doc["designs"] if d["id"] == "fast")
+    assert fast["totals"]["addressed_runs"] == N and fast["totals"]["missed_detections"]["n"] == N
+
+
+def test_isolation_with_no_detection_is_not_applicable(tmp_path):
+    jam = scenario("jam_x", N, members=[fault("f", target="act_x", onset=10.0)],
+                   requirements=[requirement("req_jam", detection_window=5.0, isolation=1)])
+    a = assess(write_results(tmp_path / "s.h5", [jam], [design("silent", ("jam.act_x",))], []))
+    c = _cells(a.document, "jam_x", "silent")
+    assert c["missed detections"]["status"] == NOT_MET and c["missed detections"]["value"] == f"{N}/{N}"
+    assert c["isolation"]["status"] == NA and c["isolation"]["note"] == "no detection"
+    assert a.per_run("silent")[0]["missed"] and a.per_run("silent")[0]["addressed"]
+
+
+def test_a_scenario_drawing_one_of_two_faults_addresses_per_run(tmp_path):
+    """Runs draw the fault on act_x or the one on act_y (their enable): the act_x monitor is scored on its two
+    runs, which it detects, and not missed on the two others."""
+    mix = scenario("mix", N, members=[fault("fx", target="act_x", onset=10.0), fault("fy", target="act_y", onset=10.0)],
+                   parameters={"fx.enable": [1, 1, 0, 0], "fy.enable": [0, 0, 1, 1]},
+                   requirements=[requirement("req", detection_window=5.0)])
+    a = assess(write_results(tmp_path / "mix.h5", [mix], [design("mon_x", ("jam.act_x",))],
+                             pulse(0, 10.5) + pulse(1, 10.5)))
+    dr = a.runs["mon_x"]
+    assert list(dr.addressed) == [True, True, False, False] and not dr.missed.any()
+    st = a.document["designs"][0]["scenarios"]["mix"]
+    assert (st["missed_detections"]["k"], st["missed_detections"]["n"]) == (0, 2)
+    assert st["cells"]["missed detections"]["status"] == MET

@@ -67,7 +67,7 @@ def test_time_statistics():
     assert s["std"] == pytest.approx(np.sqrt(5 / 3))          # sample std, ddof = 1
     assert s["p50"] == 2.5 and s["p5"] == pytest.approx(1.15) and s["p95"] == pytest.approx(3.85)
     assert time_stats([])["mean"] is None
-    assert time_stats([0.7])["std"] == 0.0
+    assert time_stats([0.7])["std"] is None and time_stats([0.7])["mean"] == 0.7  # one time: no spread measured
 
 
 def test_robustness_breakdown_and_cost(tmp_path):

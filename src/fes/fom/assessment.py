@@ -32,13 +32,15 @@ DEFINITIONS = {
                       "t_alarm - t_f",
     "disturbance_classification": "in a scenario whose requirement says disturbance: the design's "
                                   "'disturbance' class rises after t_mask and no fault alarm does",
-    "missed_detection": "faulty run without a true detection",
+    "missed_detection": "faulty run of a fault the design addresses without a true detection (a run of a fault "
+                        "it does not address is in no detection figure)",
     "isolation": "the alarm classes raised first in the window all name an active fault (class and target)",
     "rates": "exact Clopper-Pearson 95 %: two-sided interval and one-sided upper bound",
     "false_alarms_per_hour": "false-alarm events / fault-free flight time after t_mask (h); upper bound exact "
                              "one-sided 95 % Poisson",
-    "detection_time_std": "sample standard deviation (ddof = 1)",
-    "time_resolution": "a design's detection times are multiples of its sample time",
+    "detection_time_std": "sample standard deviation (ddof = 1); null for a single detection",
+    "time_resolution": "a design raises its alarms at its sample hits, so a detection time (t_alarm - t_f, t_f "
+                       "anywhere between two hits) is known to one sample time",
     "excluded_runs": "runs that diverged or failed, and runs in which the design failed, are not scored",
     "excitation": "solid jam, disconnection and loss of effectiveness need the target's command to move more "
                   "than the requirement's excitation threshold from its reference after the onset",
@@ -86,10 +88,10 @@ class Assessment:
                 "reason": dr.reason[i], "fault": dr.label[i], "t_f": dr.t_f[i], "window_s": dr.window[i],
                 "t_mask": dr.t_mask[i], "false_alarms": dr.false_alarms[i],
                 "first_false_alarm": dr.first_false_alarm[i], "detected": dr.detected[i],
-                "detection_time_s": dr.detection_time[i], "missed": dr.missed[i],
+                "detection_time_s": dr.detection_time[i], "addressed": dr.addressed[i], "missed": dr.missed[i],
                 "isolated": None if np.isnan(dr.isolated[i]) else bool(dr.isolated[i] > 0.5),
                 "isolation_time_s": dr.isolation_time[i], "first_alarm": dr.first_alarm[i],
-                "excited": None if np.isnan(dr.excited[i]) else bool(dr.excited[i] > 0.5),
+                "excited": None if not dr.excited[i] >= 0.0 else bool(dr.excited[i] > 0.5),  # NaN: n/a; -1: unknown
                 "exposure_s": dr.exposure_s[i],
                 "classified": None if dr.classified is None or np.isnan(dr.classified[i])
                 else bool(dr.classified[i] > 0.5),

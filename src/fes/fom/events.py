@@ -12,7 +12,7 @@ design's own sample times:
 - a **true detection** is the first rising edge of any fault alarm class in [t_f, t_f + T_req]; the detection
   time is t_alarm - t_f, with the design's sample time as its resolution. An alarm already high at t_f (a
   false alarm that never cleared) detects nothing.
-- a **missed detection** is a faulty run without a true detection.
+- a **missed detection** is a faulty run of a fault the design addresses without a true detection.
 - **isolation**: among the rising edges in the window of the alarm classes that name a fault (not ``any``),
   the first sample's classes all name an active fault of the run; the isolation time is that of the first
   edge of a class that names it.
@@ -104,7 +104,9 @@ class DesignRuns:
     """One design's per-run figures of merit, one entry per (run, design) pair of the campaign.
 
     ``status`` is ``scored``, or why the run is excluded: ``diverged``, ``failed`` (the simulation) or
-    ``design failed``; figures of excluded runs are NaN / False / 0. Times in s.
+    ``design failed``; figures of excluded runs are NaN / False / 0. Times in s. ``addressed``: the scored
+    faulty runs one of whose active faults the design addresses (:func:`fes.fom.faults.alarm_addresses`); a
+    run of faults it does not address is not missed, and its detection figures are not scored.
     """
 
     design: int
@@ -132,6 +134,7 @@ class DesignRuns:
     first_alarm: np.ndarray
     excited: np.ndarray
     exposure_s: np.ndarray
+    addressed: np.ndarray
     estimate_names: list[str] | None = None
     estimation_rms: np.ndarray | None = None
     #: 1.0 / 0.0: a run of a disturbance scenario classified correctly or not; NaN elsewhere (None: not computed)
@@ -177,6 +180,23 @@ def _last_count(p: np.ndarray, count: np.ndarray, mask: np.ndarray, n: int) -> n
     if idx.size:
         last = idx[np.r_[p[idx][1:] != p[idx][:-1], True]]
         out[p[last]] = count[last]
+    return out
+
+
+def _addresses_an_active_fault(res: CampaignResults, ctx: Context, alarm_names, run: np.ndarray) -> np.ndarray:
+    """Per entry of ``run``: whether one of the faults active in that run is one the design addresses (a
+    scenario may draw one of several faults per run, through their ``enable``)."""
+    out = np.zeros(len(run), dtype=bool)
+    for sid, rf in ctx.faults.items():
+        if not rf.faults:
+            continue
+        mine = np.array([any(alarm_addresses(a, f) for a in alarm_names) for f in rf.faults], dtype=bool)
+        if not mine.any():
+            continue
+        rows_of = np.full(res.n_runs, -1, dtype=np.int64)
+        rows_of[np.asarray(res.scenarios[sid].runs, dtype=np.int64)] = np.arange(res.scenarios[sid].n_rows)
+        here = np.flatnonzero(rows_of[run] >= 0)
+        out[here] = rf.active[rows_of[run[here]]][:, mine].any(axis=1)
     return out
 
 
@@ -228,7 +248,9 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
     faulty = np.isfinite(t_f) & ok
     detected = faulty & np.isfinite(det_abs)
     detection_time = np.where(detected, det_abs - t_f, np.nan)
-    missed = faulty & ~detected
+    scenario = np.asarray(res.runs["scenario"], dtype=object)[run]
+    addressed = faulty & _addresses_an_active_fault(res, ctx, alarm_names, run)
+    missed = addressed & ~detected
 
     # -- false alarms: rising edges of the OR of the fault classes in [t_mask, t_f) or [t_mask, t_end]
     f_pos, f_time, f_edge = e_pos[fault_ev], e_time[fault_ev], e_edge[fault_ev]
@@ -319,12 +341,12 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
 
     return DesignRuns(
         design=design, design_id=info["id"], alarm_names=alarm_names,
-        sample_time=info["sample_time"], run=run, scenario=np.asarray(res.runs["scenario"], dtype=object)[run],
+        sample_time=info["sample_time"], run=run, scenario=scenario,
         nominal=np.asarray(res.runs["nominal"], dtype=bool)[run], status=status.astype(object), reason=reason,
         faulty=faulty, label=ctx.label[run], t_f=t_f, window=window, t_mask=t_mask, t_end=t_end,
         false_alarms=false_alarms, first_false_alarm=first_false_alarm, detected=detected,
         detection_time=detection_time, missed=missed, isolated=isolated, isolation_time=isolation_time,
-        first_alarm=first_alarm, excited=excited, exposure_s=exposure,
+        first_alarm=first_alarm, excited=excited, exposure_s=exposure, addressed=addressed,
         estimate_names=est_names, estimation_rms=est_rms, classified=classified,
     )
 

@@ -200,6 +200,10 @@ def command_signal(sc: ScenarioResults, actuator: str) -> str | None:
     return next((link.get("to") for link in rec.get("links", []) if link.get("port") == "command"), None)
 
 
+#: :func:`excitation`'s value for a run whose excitation could not be determined (NaN: the test does not apply)
+EXCITATION_UNKNOWN = -1.0
+
+
 def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, threshold: float,
                command_trace) -> tuple[np.ndarray, list[str]]:
     """Which faulty rows had their fault excited by the command after the onset.
@@ -214,8 +218,9 @@ def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, thres
     Returns
     -------
     excited:
-        (n_rows,) float: 1 excited, 0 not excited, NaN not applicable (a fault-free run, a fault that excites
-        itself: bias, oscillation, runaway, sensor faults) or unknown (the command was not logged).
+        (n_rows,) float: 1 excited, 0 not excited, :data:`EXCITATION_UNKNOWN` unknown (the command was not
+        logged), NaN not applicable (a fault-free run, a fault that excites itself: bias, oscillation, runaway,
+        sensor faults).
     notes:
         Why some rows are unknown.
     """
@@ -232,6 +237,7 @@ def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, thres
         if cmd is None or cmd not in sc.trace_names:
             notes.append(f"{f.id}: excitation unknown: the command of {f.target} "
                          f"({cmd or 'no command link'}) is not logged")
+            out[rows] = EXCITATION_UNKNOWN
             continue
         y = np.asarray(command_trace(cmd, rows), dtype=float).reshape(len(rows), len(t), -1)[:, :, 0]
         t_f = rf.t_f[rows]

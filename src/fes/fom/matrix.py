@@ -70,8 +70,11 @@ def matrix_row(stats: dict, req, applicable: bool, design: dict) -> dict[str, di
     else:
         k_det = stats["detections"]["k"]
         ok_iso = iso["k"]
-        cells["isolation"] = _cell(MET if ok_iso >= k_det and k_det > 0 else NOT_MET, f"{ok_iso}/{k_det} detected",
-                                   "correct class and target at the first isolating alarm")
+        if k_det == 0:  # nothing to isolate: the detection columns say the design missed every run
+            cells["isolation"] = _cell(NA, "", "no detection")
+        else:
+            cells["isolation"] = _cell(MET if ok_iso >= k_det else NOT_MET, f"{ok_iso}/{k_det} detected",
+                                       "correct class and target at the first isolating alarm")
     est = stats.get("estimation")
     if not est or req.estimation_error is None:
         cells["estimation"] = _cell(NA, "" if not est else ", ".join(

@@ -155,6 +155,8 @@ def from_record(record: dict) -> Requirement:
 
     kw = {}
     for name in _REAL:
+        if name == "masking_time" and (params.get(name) or {}).get("origin") == "default":
+            continue  # the record gives none: the campaign's masking time applies
         v = real(name)
         if v is not None and np.isfinite(v) and (v > 0 or name == "masking_time"):
             kw[name] = v

@@ -15,6 +15,7 @@ import numpy as np
 from scipy import stats as sps
 
 from .events import DesignRuns
+from .faults import EXCITATION_UNKNOWN
 
 CONFIDENCE = 0.95
 PERCENTILES = (5, 50, 95)
@@ -56,7 +57,8 @@ def poisson_upper(k: int, exposure: float, confidence: float = CONFIDENCE) -> fl
 
 
 def time_stats(times) -> dict:
-    """Mean, min, max, sample std (ddof = 1, as the seed paper's table) and percentiles of detection times."""
+    """Mean, min, max, sample std (ddof = 1, as the seed paper's table; None for a single time) and percentiles
+    of detection times."""
     t = np.asarray(times, dtype=float)
     t = t[np.isfinite(t)]
     out = {"n": int(t.size)}
@@ -64,7 +66,7 @@ def time_stats(times) -> dict:
         out.update(mean=None, min=None, max=None, std=None, **{f"p{p}": None for p in PERCENTILES})
         return out
     out.update(mean=float(t.mean()), min=float(t.min()), max=float(t.max()),
-               std=float(t.std(ddof=1)) if t.size > 1 else 0.0)
+               std=float(t.std(ddof=1)) if t.size > 1 else None)
     for p, v in zip(PERCENTILES, np.percentile(t, PERCENTILES)):
         out[f"p{p}"] = float(v)
     return out
@@ -75,38 +77,41 @@ def _f(v):
 
 
 def summary(dr: DesignRuns) -> dict:
-    """The campaign statistics of one design over the runs of ``dr`` (one scenario, or a selection)."""
+    """The campaign statistics of one design over the runs of ``dr`` (one scenario, or a selection). The
+    detection figures (detections, missed detections, detection and isolation times, excitation, estimation)
+    are over the faulty runs whose faults the design addresses (``addressed_runs``)."""
     ok = dr.scored
-    faulty = dr.faulty & ok
     n_ok = int(ok.sum())
-    n_faulty = int(faulty.sum())
+    n_faulty = int((dr.faulty & ok).sum())
+    addressed = dr.addressed & ok  # the runs of the detection figures
+    n_addressed = int(addressed.sum())
     fa_runs = int((dr.false_alarms[ok] > 0).sum())
     fa_events = int(dr.false_alarms[ok].sum())
     hours = float(dr.exposure_s[ok].sum()) / 3600.0
-    det = int(dr.detected[faulty].sum())
-    missed = int(dr.missed[faulty].sum())
-    iso = dr.isolated[faulty]
+    det = int(dr.detected[addressed].sum())
+    missed = int(dr.missed[addressed].sum())
+    iso = dr.isolated[addressed]
     iso_known = np.isfinite(iso)
     excluded = {}
     for s in dr.status[~ok]:
         excluded[str(s)] = excluded.get(str(s), 0) + 1
-    no_exc = faulty & (dr.excited == 0)
-    unknown_exc = faulty & np.isnan(dr.excited)
+    no_exc = addressed & (dr.excited == 0)
+    unknown_exc = addressed & (dr.excited == EXCITATION_UNKNOWN)
     out = {
         "runs": int(len(dr)), "scored": n_ok, "excluded": excluded,
-        "faulty_runs": n_faulty, "fault_free_runs": n_ok - n_faulty,
+        "faulty_runs": n_faulty, "fault_free_runs": n_ok - n_faulty, "addressed_runs": n_addressed,
         "false_alarm_runs": rate(fa_runs, n_ok),
         "false_alarm_events": fa_events,
         "exposure_h": hours,
         "false_alarms_per_hour": (fa_events / hours) if hours > 0 else None,
         "false_alarms_per_hour_upper95": _f(poisson_upper(fa_events, hours)) if hours > 0 else None,
-        "detections": rate(det, n_faulty),
-        "missed_detections": rate(missed, n_faulty),
-        "detection_time_s": time_stats(dr.detection_time[faulty]),
+        "detections": rate(det, n_addressed),
+        "missed_detections": rate(missed, n_addressed),
+        "detection_time_s": time_stats(dr.detection_time[addressed]),
         "isolation": rate(int((iso[iso_known] > 0.5).sum()), int(iso_known.sum())) if iso_known.any() else None,
-        "isolation_time_s": time_stats(dr.isolation_time[faulty]) if iso_known.any() else None,
+        "isolation_time_s": time_stats(dr.isolation_time[addressed]) if iso_known.any() else None,
         "not_excited_runs": [int(r) for r in dr.run[no_exc]],
-        "excitation_unknown_runs": int(unknown_exc.sum() if np.isfinite(dr.excited[faulty]).any() else 0),
+        "excitation_unknown_runs": int(unknown_exc.sum()),
         "missed_not_excited": int((dr.missed & no_exc).sum()),
         "disturbance_classified": None,
     }
@@ -118,7 +123,7 @@ def summary(dr: DesignRuns) -> dict:
     if dr.estimation_rms is not None and dr.estimate_names:
         est = {}
         for k, name in enumerate(dr.estimate_names):
-            e = dr.estimation_rms[faulty, k]
+            e = dr.estimation_rms[addressed, k]
             e = e[np.isfinite(e)]
             est[name] = {"n": int(e.size), "mean_rms": float(e.mean()) if e.size else None,
                          "max_rms": float(e.max()) if e.size else None}
@@ -200,11 +205,11 @@ def robustness(res, dr: DesignRuns, scenario: str, bins: int = 4) -> list[dict]:
             if not mask.any():
                 continue
             part = sub.select(mask)
-            faulty = part.faulty
+            addressed = part.addressed  # the detection figures: of the faults the design addresses
             entries.append({
                 "low": float(lows[b]), "high": float(highs[b]), "runs": int(mask.sum()),
-                "false_alarm_runs": int((part.false_alarms > 0).sum()), "faulty_runs": int(faulty.sum()),
-                "missed": int(part.missed.sum()), "detection_time_s": time_stats(part.detection_time[faulty]),
+                "false_alarm_runs": int((part.false_alarms > 0).sum()), "faulty_runs": int(part.faulty.sum()),
+                "missed": int(part.missed.sum()), "detection_time_s": time_stats(part.detection_time[addressed]),
             })
         out.append({"parameter": name, "bins": entries})
     return out
