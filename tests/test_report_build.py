@@ -71,7 +71,7 @@ def test_sweep_figure_from_a_grid_campaign():
     files = toy_report("fom_toy_sweep")
     doc = lhtml.fromstring(files.html.read_text(encoding="utf-8"))
     sweep = doc.xpath("//*[@id='sweep-section']/following-sibling::figure[1]//figcaption")
-    assert sweep and "against fault size" in sweep[0].text_content()
+    assert sweep and "against the fault's parameters" in sweep[0].text_content()
     assert "parametric sweep" in doc.xpath("//*[@id='purpose']")[0].text_content()
 
 
@@ -110,3 +110,57 @@ def test_cusum_threshold_is_not_drawn_on_the_residual(tmp_path):
     fig = figs.residuals(a, "s", "cus")
     assert not [line for line in fig.axes[0].get_lines() if line.get_linestyle() == "--"]
     assert "CUSUM" in fig.axes[0].get_title()
+
+
+
+def test_the_pdf_holds_the_html_s_tables():
+    """Besides the figures: the leaderboard with its rule, each design's matrix with values and notes, the
+    designs, and the definitions with the sample times."""
+    from fes.report import build, tables
+
+    a = assess(toy_results("fom_toy_mc"))  # (the key toy_report's cache uses)
+    sections = build._sections(a)
+    pages = build._pdf_pages(a, sections, figs.matrix(a))
+
+    def words(fig):
+        out = [t.get_text() for t in fig.texts]
+        for ax in fig.axes:
+            out += [t.get_text() for t in ax.texts]
+            for tab in ax.tables:
+                out += [c.get_text().get_text() for c in tab.get_celld().values()]
+        return " ".join(out).replace("\n", " ")
+
+    text = [words(p) for p in pages]
+    assert any(tables.LEADERBOARD_RULE.split(",")[0] in t for t in text)
+    for did, rows in tables.matrix_by_design(a):
+        page = next(t for t in text if f"Performance and robustness matrix: {did}" in t)
+        sid, cells = rows[0]
+        assert sid in page and cells["false alarms"]["value"] in page
+    designs = next(t for t in text if t.startswith("Designs"))
+    assert all(d["id"] in designs for d in a.document["designs"])
+    assert any(t.startswith("Definitions") and "detection-time resolution" in t for t in text)
+
+
+def test_missed_runs_are_within_the_sweep_panel(tmp_path):
+    """The small faults missed, the large ones detected: the crosses of the missed runs are inside the x range."""
+    size = np.array([0.01, 0.02, 0.03, 0.04])
+    sc = scenario("sweep", 4, members=[fault("f", onset=10.0, position=0.0)], parameters={"f.position": size},
+                  requirements=[requirement(detection_window=5.0)])
+    a = assess(write_results(tmp_path / "s.h5", [sc], [design("mon")], pulse(2, 10.5) + pulse(3, 10.4)))
+    fig = figs.sweep(a, "sweep")
+    ax = fig.axes[0]
+    lo, hi = ax.get_xlim()
+    detected, missed = (np.ma.compressed(c.get_offsets()[:, 0]) for c in ax.collections)
+    assert list(detected) == [0.03, 0.04] and list(missed) == [0.01, 0.02]
+    assert lo < 0.01 and 0.04 < hi
+
+
+def test_a_pdf_table_row_is_as_tall_as_its_wrapped_text():
+    from fes.report.build import _table_pages
+
+    long = ", ".join(f"setting_{k}: {k}.5" for k in range(20))  # some eight lines once wrapped
+    pages = _table_pages("Designs", ["id", "settings"], [["a", long], ["b", "short"]] * 6)
+    cells = pages[0].axes[0].tables[0].get_celld()
+    assert cells[1, 1].get_height() > 3 * cells[2, 1].get_height()  # a wrapped row, a one-line row
+    assert len(pages) == 3  # 6 x (8 + 1) lines at some 28 a page
+    assert cells[1, 1].get_width() > 3 * cells[1, 0].get_width()  # the long column the wider

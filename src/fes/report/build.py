@@ -48,13 +48,15 @@ def _sections(a: Assessment, progress=None, built=None) -> list[dict]:
     faulty = {s["id"]: s["faulty_runs"] > 0 for s in doc["scenarios"]}
     sections = [
         {"anchor": "distributions-section", "title": "Detection-time distributions",
-         "text": "Every scored faulty run as a dot, with the box of its quartiles, per design.", "figures": []},
+         "text": "Every scored faulty run as a dot, with the box of its quartiles, per design that addresses "
+                 "the scenario's faults.", "figures": []},
         {"anchor": "residuals-section", "title": "Residuals and thresholds",
          "text": "Residuals of every repetition (grey) against the nominal run (black), with the design's "
                  "threshold where it records one, the masking time (shaded) and the fault onsets.", "figures": []},
-        {"anchor": "sweep-section", "title": "Detection time against fault size",
-         "text": "Where the campaign varied a fault's size (a sweep, or an uncertain fault parameter): detection "
-                 "time per run; crosses are missed detections.", "figures": []},
+        {"anchor": "sweep-section", "title": "Detection time against the fault's parameters",
+         "text": "Where the campaign varied a fault's parameters (a size on a grid, an uncertain size, a phase, a "
+                 "direction): detection time per run of each design that addresses the fault; crosses along "
+                 "the top are missed detections.", "figures": []},
         {"anchor": "robustness-section", "title": "Robustness",
          "text": "Detection time (faulty scenarios) or false alarms (fault-free scenarios) against the uncertain "
                  "parameters, mass, CG, speed and turbulence first.", "figures": []},
@@ -70,7 +72,8 @@ def _sections(a: Assessment, progress=None, built=None) -> list[dict]:
     for sid in scen:
         if faulty[sid]:
             add("distributions-section", f"{sid}: detection time per design", figs.detection_times(a, sid))
-            add("sweep-section", f"{sid}: detection time against fault size", figs.sweep(a, sid))
+            add("sweep-section", f"{sid}: detection time against the fault's parameters",
+                figs.sweep(a, sid))
         add("robustness-section", f"{sid}: robustness", figs.robustness(a, sid))
         for did in a.runs:
             add("residuals-section", f"{sid}: residuals of {did}", figs.residuals(a, sid, did))
@@ -157,18 +160,10 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
     doc = a.document
     lh, lrows = tables.leaderboard(a)
     clean = [e["clean"] for e in doc["leaderboard"]]
-    cells = {(r["scenario"], r["design"]): r["cells"] for r in doc["matrix"]["rows"]}
     css = {MET: "met", NOT_MET: "not-met", NA: "na"}
-    matrix = []
-    for e in doc["leaderboard"]:
-        rows = []
-        for s in doc["scenarios"]:
-            c = cells.get((s["id"], e["design"]))
-            if c is None:
-                continue
-            rows.append((s["id"], [{"status": c[k]["status"], "value": c[k]["value"], "note": c[k]["note"],
-                                    "css": css[c[k]["status"]]} for k in COLUMNS]))
-        matrix.append({"design": e["design"], "rows": rows})
+    matrix = [{"design": did, "rows": [(sid, [{**c[k], "css": css[c[k]["status"]]} for k in COLUMNS])
+                                       for sid, c in rows]}
+              for did, rows in tables.matrix_by_design(a)]
     sh, srows = tables.scenarios(a)
     dh, drows = tables.detection(a)
     fh, frows = tables.false_alarms(a)
@@ -182,15 +177,14 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
     fig_sections = [{"anchor": s["anchor"], "title": s["title"], "text": s["text"],
                      "figures": [{"png": f.png, "caption": f.caption, "alt": f.caption} for f in s["figures"]]}
                     for s in sections]
-    res_times = sorted({f"{d['id']}: {tables.fmt(d['sample_time_s'])} s" for d in doc["designs"]})
-    definitions = list(doc["definitions"].items()) + [("design sample times (detection-time resolution)",
-                                                       ", ".join(res_times) or "-")]
+    definitions = _definitions(a)
     return env.get_template("report.html.j2").render(
         fes_version=__version__, campaign=doc["campaign"], n_runs=doc["n_runs"], run_status=run_status,
         designs=doc["designs"], created=doc["provenance"].get("created"),
         purpose_class=doc["purpose"] if doc["purpose"] in ("assessment", "tuning") else "other",
         purpose_statement=tables.purpose_statement(a), verdict=tables.verdict(a),
-        leaderboard={"header": lh, "rows": list(zip(lrows, clean))},
+        leaderboard={"header": lh, "rows": list(zip(lrows, clean))}, leaderboard_rule=tables.LEADERBOARD_RULE,
+        matrix_note=tables.MATRIX_NOTE,
         matrix=matrix, matrix_columns=COLUMNS, matrix_figure=matrix_png,
         scenarios_header=sh, scenarios_rows=srows, notes=doc["notes"],
         detection_header=dh, detection_rows=drows, fa_header=fh, fa_rows=frows,
@@ -200,14 +194,32 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
     )
 
 
+def _definitions(a: Assessment) -> list[tuple[str, str]]:
+    """The figures' definitions and the designs' sample times (the detection times' resolution)."""
+    doc = a.document
+    times = sorted({f"{d['id']}: {tables.fmt(d['sample_time_s'])} s" for d in doc["designs"]})
+    return list(doc["definitions"].items()) + [("design sample times (detection-time resolution)",
+                                                 ", ".join(times) or "-")]
+
+
 # -- PDF --------------------------------------------------------------------------------------------------
 
 
 def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str = "",
-                 rows_per_page: int = 28) -> list[Figure]:
-    """A table as landscape A4 pages (long tables continue on further pages)."""
+                 lines_per_page: int = 28) -> list[Figure]:
+    """A table as landscape A4 pages, its cells wrapped and each row as tall as its most wrapped cell; a long
+    table continues on further pages, some ``lines_per_page`` lines of text each."""
+    body = [[_wrap(str(v), 38) for v in r] for r in rows]
+    heights = [max(v.count("\n") + 1 for v in r) if r else 1 for r in body]
+    chunks, chunk, used = [], [], 0
+    for r, h in zip(body, heights):
+        if chunk and used + h > lines_per_page:
+            chunks.append(chunk)
+            chunk, used = [], 0
+        chunk.append((r, h))
+        used += h
+    chunks = chunks + [chunk] if chunk or not chunks else chunks
     pages = []
-    chunks = [rows[i:i + rows_per_page] for i in range(0, len(rows), rows_per_page)] or [[]]
     for k, chunk in enumerate(chunks):
         fig = Figure(figsize=(11.69, 8.27), dpi=100)
         fig.text(0.04, 0.95, title + (f" (continued {k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
@@ -217,16 +229,21 @@ def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str
         ax = fig.add_axes((0.03, 0.05, 0.94, 0.82))
         ax.axis("off")
         if chunk:
-            body = [[_wrap(str(v), 38) for v in r] for r in chunk]
-            t = ax.table(cellText=body, colLabels=[_wrap(h, 16) for h in header], loc="upper center",
-                         cellLoc="left")
+            labels = [_wrap(h, 16) for h in header]
+            # each column as wide as its longest line (a long settings column, narrow ids)
+            chars = [max(len(line) for v in col for line in v.split("\n")) + 2
+                     for col in zip(labels, *(r for r, _ in chunk))]
+            t = ax.table(cellText=[r for r, _ in chunk], colLabels=labels, loc="upper center", cellLoc="left",
+                         colWidths=[c / sum(chars) for c in chars])
             t.auto_set_font_size(False)
             t.set_fontsize(7)
             t.scale(1, 1.5)
-            for (r, _), cell in t.get_celld().items():
+            for (r, _), cell in t.get_celld().items():  # (the table lays its rows out by their cells' heights)
                 if r == 0:
                     cell.set_facecolor("#f4f6f8")
                     cell.set_height(cell.get_height() * 1.6)
+                else:
+                    cell.set_height(cell.get_height() * (0.4 + 0.6 * chunk[r - 1][1]))
         else:
             ax.text(0.0, 0.9, "none", fontsize=9)
         pages.append(fig)
@@ -253,9 +270,11 @@ def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[
     title.text(0.06, 0.60, "\n".join(_wrap(s, 140) for s in lines), fontsize=8, va="top", family="monospace")
     pages.append(title)
     h, r = tables.leaderboard(a)
-    pages += _table_pages("Leaderboard", h, r, "Lexicographic: no missed detection and no false alarm first, then "
-                          "mean detection time, then cost (states, then time per step per run).")
+    pages += _table_pages("Leaderboard", h, r, tables.LEADERBOARD_RULE)
     pages.append(matrix_fig)
+    for did, rows in tables.matrix_by_design(a):
+        h, r = tables.matrix(rows)
+        pages += _table_pages(f"Performance and robustness matrix: {did}", h, r, tables.MATRIX_NOTE)
     for name, (h, r) in (("Scenarios and requirements", tables.scenarios(a)),
                          ("Detection time", tables.detection(a)), ("False alarms", tables.false_alarms(a))):
         pages += _table_pages(name, h, r)
@@ -267,6 +286,6 @@ def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[
         pages += _table_pages(f"Isolation: confusion matrix of {d['id']}", h, r)
     for sec in sections:
         pages += [f.figure for f in sec["figures"]]
-    defs = [[k, v] for k, v in doc["definitions"].items()]
-    pages += _table_pages("Definitions", ["figure", "definition"], defs)
+    pages += _table_pages("Designs", *tables.designs(a))
+    pages += _table_pages("Definitions", ["figure", "definition"], _definitions(a))
     return pages

@@ -15,6 +15,7 @@ from matplotlib import __version__ as mpl_version
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
+from ..db.units import SI_UNIT
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS, MET, NA, NOT_MET
 
@@ -58,7 +59,7 @@ def parameter_display(a: Assessment, scenario: str, name: str) -> tuple[float, s
     param = param.split("[")[0]
     m = a.results.scenarios[scenario].member(rec) or {}
     dim = (m.get("parameters", {}).get(param) or {}).get("dimension", "")
-    return DISPLAY.get(dim, (1.0, "" if dim in ("", "dimensionless") else dim))
+    return DISPLAY.get(dim, (1.0, "" if dim in ("", "dimensionless") else SI_UNIT.get(dim, dim)))
 
 
 def _rows_of(a: Assessment, runs: np.ndarray) -> np.ndarray:
@@ -69,11 +70,12 @@ def _rows_of(a: Assessment, runs: np.ndarray) -> np.ndarray:
 
 
 def detection_times(a: Assessment, scenario: str) -> Figure | None:
-    """Detection times of every design on one faulty scenario: box plot and every run as a dot."""
+    """Detection times of every design that addresses the faults of one faulty scenario: box plot and every run
+    as a dot."""
     col = colours(a)
     data, labels, cs, missed = [], [], [], []
     for did, dr in a.runs.items():
-        here = (dr.scenario == scenario) & dr.faulty
+        here = (dr.scenario == scenario) & dr.addressed
         if not here.any():
             continue
         t = dr.detection_time[here]
@@ -184,28 +186,28 @@ def _fault_parameters(a: Assessment, scenario: str) -> list[str]:
 
 
 def _scatter_panel(ax, a: Assessment, scenario: str, name: str, col: dict, faulty: bool) -> None:
+    """One parameter's panel: each run's detection time (a faulty scenario: the designs that address its faults,
+    missed runs as crosses along the top) or false alarms (fault-free)."""
     sc = a.results.scenarios[scenario]
     factor, unit = parameter_display(a, scenario, name)
     values = np.asarray(sc.parameters[name], dtype=float)
-    top = 0.0
     for did, dr in a.runs.items():
-        here = (dr.scenario == scenario) & dr.scored
+        here = (dr.scenario == scenario) & (dr.addressed if faulty else dr.scored)
         if not here.any():
             continue
         x = values[_rows_of(a, dr.run[here])] * factor
-        if faulty:
-            y = dr.detection_time[here]
-            top = max(top, np.nanmax(y) if np.isfinite(y).any() else 0.0)
-            ax.scatter(x, y, s=12, color=col[did], alpha=0.75, label=did)
-        else:
-            y = dr.false_alarms[here]
-            ax.scatter(x, y, s=12, color=col[did], alpha=0.75, label=did)
+        y = dr.detection_time[here] if faulty else dr.false_alarms[here]
+        ax.scatter(x, y, s=12, color=col[did], alpha=0.75, label=did)
     if faulty:
         for did, dr in a.runs.items():
             here = (dr.scenario == scenario) & dr.missed
-            if here.any():
+            if here.any():  # no time to plot: at the top of the panel (x: data, y: axes fraction)
                 x = values[_rows_of(a, dr.run[here])] * factor
-                ax.scatter(x, np.full(len(x), top * 1.1 if top > 0 else 1.0), marker="x", s=30, color=col[did])
+                ax.scatter(x, np.full(len(x), 0.96), marker="x", s=30, color=col[did],
+                           transform=ax.get_xaxis_transform())
+                # that transform adds nothing to the data limits: the x range must hold the missed runs too
+                ax.update_datalim(np.column_stack([x, np.zeros(len(x))]), updatey=False)
+        ax.autoscale_view()
     ax.set_xlabel(f"{name} [{unit}]" if unit else name)
     ax.set_ylabel("detection time [s]" if faulty else "false alarms")
     ax.grid(alpha=0.3)
@@ -218,7 +220,8 @@ def _legend(ax) -> None:
 
 
 def sweep(a: Assessment, scenario: str) -> Figure | None:
-    """Detection time against each varying fault parameter (a fault-size sweep); missed runs as crosses."""
+    """Detection time against each varying parameter of the scenario's faults (a fault-size sweep, or a phase,
+    a direction); missed runs as crosses."""
     names = _fault_parameters(a, scenario)
     if not names or not a.context.faulty[np.asarray(a.results.scenarios[scenario].runs)].any():
         return None
@@ -228,7 +231,7 @@ def sweep(a: Assessment, scenario: str) -> Figure | None:
     for ax, name in zip(axes, names):
         _scatter_panel(ax, a, scenario, name, col, True)
     _legend(axes[0])
-    fig.suptitle(f"{scenario}: detection time against fault size (x: missed detection)", fontsize=10)
+    fig.suptitle(f"{scenario}: detection time against the fault's parameters (x: missed detection)", fontsize=10)
     return fig
 
 

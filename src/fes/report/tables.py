@@ -1,6 +1,6 @@
 """The report's tables as plain rows (header + rows of text), shared by the HTML and the PDF: leaderboard,
 scenarios and requirements, detection-time statistics, false alarms, the pseudo-linear table in the seed
-paper's layout, confusion matrices, provenance.
+paper's layout, confusion matrices, the performance matrix per design, the designs, provenance.
 """
 
 from __future__ import annotations
@@ -10,6 +10,18 @@ import json
 import numpy as np
 
 from ..fom.assessment import Assessment
+from ..fom.matrix import COLUMNS
+
+#: how the leaderboard ranks (:func:`fes.fom.matrix.leaderboard`), as the report says it
+LEADERBOARD_RULE = ("Ranked lexicographically, as the ADDSAFE assessment: first the designs with no missed detection, "
+                    "no false alarm and no run in which the design failed (then fewer such runs; a design that "
+                    "addresses none of the campaign's faults after those that address one), then the mean "
+                    "detection time (mean over the fault scenarios a design addresses), then cost (filter states, "
+                    "then measured time per step per run).")
+#: what a cell of the performance matrix says
+MATRIX_NOTE = ("Each cell is checked against the scenario's requirement: met, not met, or n/a (the design does not "
+               "address the scenario's fault, a fault-free scenario's detection columns, or a figure the requirement "
+               "does not ask for), with its value and note.")
 
 #: The seed paper's published pseudo-linear results (H-infinity global filter, 16 states, 10 inputs, 1 output,
 #: 509 LTI plants of the Airbus benchmark, fault at t = 2 s): mean, min, max, std of the detection time (s).
@@ -111,8 +123,9 @@ def pseudo_linear(a: Assessment) -> tuple[list[str], list[list[str]], bool]:
     any_paper = False
     modes = {s["id"]: [f["mode"] for f in s["faults"]] for s in a.document["scenarios"]}
     for d in a.document["designs"]:
-        fa_free = [st for sid, st in d["scenarios"].items() if not st["faulty_runs"]]
-        fa_txt = ", ".join(f"{st['false_alarm_runs']['k']}/{st['false_alarm_runs']['n']}" for st in fa_free) or "-"
+        fa_free = [(sid, st) for sid, st in d["scenarios"].items() if not st["faulty_runs"]]
+        fa_txt = ", ".join(f"{sid} {st['false_alarm_runs']['k']}/{st['false_alarm_runs']['n']}"
+                           for sid, st in fa_free) or "-"
         for sid, st in d["scenarios"].items():
             if not st["faulty_runs"] or not st["applicable"]:
                 continue
@@ -122,7 +135,7 @@ def pseudo_linear(a: Assessment) -> tuple[list[str], list[list[str]], bool]:
             any_paper |= paper is not None
             case = f"{paper[0]} ({sid})" if paper else sid
             rows.append([d["id"], case, fmt(t["mean"], 4), fmt(t["min"], 4), fmt(t["max"], 4), fmt(t["std"], 3),
-                         f"{st['detections']['k']} / {st['faulty_runs']}", fa_txt,
+                         f"{st['detections']['k']} / {st['addressed_runs']}", fa_txt,
                          *([f"{v:.4g}" for v in paper[1:]] if paper else ["-"] * 4)])
     return header, rows, any_paper
 
@@ -198,3 +211,30 @@ def design_descriptions(a: Assessment) -> list[dict]:
                     "sample_time": fmt(d["sample_time_s"]), "closed_loop": d["closed_loop"],
                     "settings": json.dumps(settings, sort_keys=True)[:300] if settings else "not recorded"})
     return out
+
+
+def matrix_by_design(a: Assessment) -> list[tuple[str, list[tuple[str, dict]]]]:
+    """The performance matrix as ``(design, [(scenario, cells)])`` in the leaderboard's order, each ``cells``
+    a column -> ``{status, value, note}`` (:data:`fes.fom.matrix.COLUMNS`)."""
+    doc = a.document
+    cells = {(r["scenario"], r["design"]): r["cells"] for r in doc["matrix"]["rows"]}
+    return [(e["design"], [(s["id"], cells[s["id"], e["design"]]) for s in doc["scenarios"]
+                           if (s["id"], e["design"]) in cells]) for e in doc["leaderboard"]]
+
+
+def matrix(rows: list[tuple[str, dict]]) -> tuple[list[str], list[list[str]]]:
+    """One design's matrix (a :func:`matrix_by_design` entry's rows) as text: status, value and note a cell."""
+    def text(c):
+        note = c["note"] if c["status"] != "n/a" else ""
+        return "; ".join(x for x in (c["status"], c["value"], note) if x)
+
+    return ["scenario", *COLUMNS], [[sid, *(text(c[k]) for k in COLUMNS)] for sid, c in rows]
+
+
+def designs(a: Assessment) -> tuple[list[str], list[list[str]]]:
+    """The designs table (:func:`design_descriptions`) as text rows."""
+    header = ["id", "name, version", "type", "alarm classes", "residuals", "estimates", "sample time [s]",
+              "nominal settings (SI)"]
+    return header, [[d["id"], f"{d['name']} {d['version']}", d["type"] + (" (closed loop)" if d["closed_loop"] else ""),
+                     d["alarms"], d["residuals"], d["estimates"], d["sample_time"], d["settings"]]
+                    for d in design_descriptions(a)]
