@@ -254,6 +254,12 @@ def test_declaration_problems_name_what_is_wrong():
     assert api_compatible("1.0") and api_compatible("1") and not api_compatible("2.0")
     assert not api_compatible("1.99") and not api_compatible("one")
 
+    class Shouting(D.TrackingMonitor):
+        evaluation = "CUSUM"
+
+    assert "evaluation must be one of '', 'threshold', 'adaptive', 'cusum', got 'CUSUM'" in "\n".join(
+        declaration_problems(Shouting()))
+
     class Future(D.TrackingMonitor):
         api_version = "2.0"
 

@@ -125,6 +125,14 @@ def test_cli_set_overrides_and_is_checked(capsys):
     assert "the value given is angle" in err
 
 
+def test_cli_set_fills_a_one_element_setting_with_a_number(capsys):
+    """hinf_global's threshold is declared (1,): one number, as docs/designs.md shows, fills it."""
+    code = main(["check-design", "hinf_global", "--set", "threshold=0.3deg", "--runs", "2", "--duration", "1"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "threshold = [0.005236]" in out, out  # 0.3 deg in rad
+
+
 def test_cli_simulates_a_scenario(capsys):
     code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--scenario", "sc_fixture",
                  "--runs", "3", "--duration", "1"])

@@ -81,3 +81,11 @@ def test_a_campaign_is_not_completed_with_an_edited_design(tmp_path, capsys):
     assert main([*args, "--resume"]) == 2
     assert "other versions of its designs" in capsys.readouterr().err
     assert out.read_bytes() == kept
+
+
+def test_compare_puts_the_campaign_s_designs_first_and_needs_a_design(tmp_path):
+    db = fixture_db(campaign_file(tmp_path))
+    assert designs_from_arguments(db, ["d_default", "d_monitor"], like=("d_monitor",), compare=True) == (
+        "d_monitor", "d_default")
+    with pytest.raises(UsageError, match="--compare scores the --design ones beside the campaign's own"):
+        designs_from_arguments(db, [], like=("d_monitor",), compare=True)

@@ -110,3 +110,14 @@ def test_messages_carry_numbers_only():
     head = json.dumps({"arrays": [["<f8", [1000]]]}).encode()
     with pytest.raises(ValueError, match="malformed array size"):  # claims more data than it sends
         unpack(struct.pack("<I", len(head)) + head + b"\0" * 8)
+
+
+def test_an_isolated_design_keeps_its_evaluation():
+    """What the report reads to draw thresholds: kalman_cusum's 'cusum' through the worker process too."""
+    from fes.fdd.registry import design_from_spec
+
+    isolated = design_from_spec("kalman_cusum", isolate=True)
+    try:
+        assert isolated.evaluation == "cusum" == design_from_spec("kalman_cusum").evaluation
+    finally:
+        isolated.close()

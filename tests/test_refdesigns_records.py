@@ -98,3 +98,16 @@ def test_write_thresholds_replaces_values_in_place_and_rounds_them_up(tmp_path):
     others = [p for p in shipped_database_dir().rglob("*.xml") if p.name != "designs.xml" or p.parent.name != "fesdb"]
     db = load([*others, path])
     assert float(db["hinf_global"]["threshold"][0]) >= np.radians(1.23456)
+
+
+def test_the_results_record_each_reference_design_s_evaluation(db):
+    """What the report reads to draw thresholds on the residuals: kalman_cusum's threshold bounds a cumulative
+    sum (none drawn), the others' is the base that their activity raises."""
+    from fes.campaign.worker import design_info
+    from fes.graph.assemble import assemble
+
+    asm = assemble(db, "sc_fault_free", 2, seed=0, extra_members=["local_monitor", "hinf_global", "kalman_cusum"])
+    evaluation = {name: design_info(asm.graph.blocks[name])["evaluation"]
+                  for name in ("local_monitor", "hinf_global", "kalman_cusum")}
+    assert evaluation == {"local_monitor": "adaptive", "hinf_global": "adaptive", "kalman_cusum": "cusum"}
+    assert design_info(asm.graph.blocks["kalman_cusum"])["settings"]["threshold"] > 0

@@ -64,6 +64,10 @@ _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 # -- declarations -----------------------------------------------------------------------------------------
 
+#: the residual evaluation rules a design may declare (:attr:`Design.evaluation`; "" declares none)
+RULES = ("threshold", "adaptive", "cusum")
+EVALUATIONS = ("", *RULES)
+
 
 @dataclass(frozen=True)
 class AlarmClass:
@@ -204,6 +208,11 @@ class Design:
     direct_feedthrough: bool = True
     #: filter states per run, for the cost figure of merit
     n_states: int = 0
+    #: how the alarms come from the residuals, for the report's residual plots: ``"threshold"`` (each residual
+    #: against plus and minus its ``threshold`` setting), ``"adaptive"`` (that threshold is the base of an
+    #: adaptive one), ``"cusum"`` (the threshold applies to a cumulative sum: not drawn), or ``""`` (not said:
+    #: a ``threshold`` setting is drawn as for ``"threshold"``)
+    evaluation: str = ""
 
     def reset(self, n_runs: int, settings: Mapping[str, np.ndarray], ctx: DesignContext) -> None:
         """Start ``n_runs`` runs. ``settings``: name -> per-run SI array ``(n_runs, *shape)``."""
@@ -231,7 +240,7 @@ class Design:
                              "unit": s.unit, "description": s.description, "shape": list(s.shape)}
                          for k, s in self.settings.items()},
             "closed_loop": bool(self.closed_loop), "direct_feedthrough": bool(self.direct_feedthrough),
-            "n_states": int(self.n_states),
+            "n_states": int(self.n_states), "evaluation": str(self.evaluation or ""),
         }
 
 
@@ -339,6 +348,9 @@ def declaration_problems(design: Design) -> list[str]:
                 out.append(f"{who}: setting {k!r} has unit {s.unit!r}, which is not in the unit vocabulary")
     if not isinstance(design.n_states, (int, np.integer)) or design.n_states < 0:
         out.append(f"{who}: n_states must be a non-negative integer")
+    if design.evaluation not in EVALUATIONS:
+        out.append(f"{who}: evaluation must be one of {', '.join(repr(e) for e in EVALUATIONS)}, got "
+                   f"{design.evaluation!r}")
     return out
 
 
@@ -576,7 +588,7 @@ class DesignBlock(Block):
                 v = np.asarray(v, dtype=float)
                 if v.ndim == 0:
                     v = v[None]
-                if v.shape[1:] in ((), (1,)) and spec.shape and spec.shape != (1,):  # one value for all
+                if v.shape[1:] in ((), (1,)) and spec.shape:  # one value for all
                     v = np.broadcast_to(v.reshape(-1, *([1] * len(spec.shape))), (v.shape[0], *spec.shape))
                 if v.shape[1:] != spec.shape:
                     raise AssemblyError.single(

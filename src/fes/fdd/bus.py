@@ -32,6 +32,16 @@ from ..errors import AssemblyError, Location, ProblemList
 
 BUS_TYPE = "bus"
 
+
+def given_bus(bus: str | None, db) -> str | None:
+    """A ``--bus`` the command line gave (None where it gave none), checked to name a bus record of ``db``."""
+    from ..errors import UsageError
+
+    if bus and (bus not in db or db[bus].type != BUS_TYPE):
+        raise UsageError(f"--bus {bus}: no bus record {bus!r} in the database; buses: "
+                         + (", ".join(r.id for r in db.of_type(BUS_TYPE) if r.type == BUS_TYPE) or "(none)"))
+    return bus or None
+
 _SIGNAL = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*\Z")
 
 

@@ -174,7 +174,7 @@ def _subject(args, db):
     from ..db.model import Record
     from ..graph.block import block_class
     from .api import DesignBlock
-    from .bus import BUS_TYPE, Bus
+    from .bus import BUS_TYPE, Bus, given_bus
     from .conformance import Subject, parse_set
     from .registry import design_from_spec
 
@@ -183,7 +183,7 @@ def _subject(args, db):
                                                                                   DesignBlock):
         cls = block_class(record.type)
         links = record.role_links("bus")
-        bus_id = _given_bus(args.bus, db) or (links[0].to if links else None)
+        bus_id = given_bus(args.bus, db) or (links[0].to if links else None)
         if bus_id is None or bus_id not in db:
             raise UsageError(f"design record {record.id!r} links to no bus record in the database")
         bus = Bus.from_record(db[bus_id])
@@ -210,7 +210,7 @@ def _subject(args, db):
     spec = args.design
     design_from_spec(spec, base_dir=Path.cwd(), isolate=False) if not args.isolate else None  # fail early
     buses = [r for r in db.of_type(BUS_TYPE) if r.type == BUS_TYPE]
-    if _given_bus(args.bus, db):
+    if given_bus(args.bus, db):
         bus_rec = db[args.bus]
     elif len(buses) == 1:
         bus_rec = buses[0]
@@ -220,16 +220,6 @@ def _subject(args, db):
     values, dims = parse_set(args.set)
     return Subject(spec, lambda: design_from_spec(spec, base_dir=Path.cwd(), isolate=args.isolate),
                    Bus.from_record(bus_rec), values, dims, DesignBlock, "design_under_check"), None
-
-
-def _given_bus(bus: str | None, db) -> str | None:
-    """``--bus``, where given, checked to name a bus record of ``db``."""
-    from .bus import BUS_TYPE
-
-    if bus and (bus not in db or db[bus].type != BUS_TYPE):
-        raise UsageError(f"--bus {bus}: no bus record {bus!r} in the database; buses: "
-                         + (", ".join(r.id for r in db.of_type(BUS_TYPE) if r.type == BUS_TYPE) or "(none)"))
-    return bus or None
 
 
 def _from_scenario(args, db, subject, record, probe):

@@ -173,6 +173,7 @@ class IsolatedDesign(Design):
         self.closed_loop = bool(info.get("closed_loop", False))
         self.direct_feedthrough = bool(info.get("direct_feedthrough", True))
         self.n_states = int(info.get("n_states", 0))
+        self.evaluation = str(info.get("evaluation", ""))
 
     # -- calls ------------------------------------------------------------------------------------------------
     def reset(self, n_runs, settings, ctx: DesignContext):

@@ -23,6 +23,7 @@ import hashlib
 import importlib
 import importlib.util
 import sys
+import threading
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -41,6 +42,7 @@ BUILTIN_DESIGN_MODULES: list[str] = ["fes.fdd.mrfdi", "fes.fdd.reference.local_m
 
 _BUILTIN: dict[str, type[Design]] = {}
 _builtins_loaded = False
+_builtins_lock = threading.RLock()  # (re-entered if a built-in module looks a design up on import)
 
 
 def register_design(cls: type[Design]) -> type[Design]:
@@ -58,10 +60,13 @@ def register_design(cls: type[Design]) -> type[Design]:
 
 def _load_builtins() -> None:
     global _builtins_loaded
-    if not _builtins_loaded:
-        _builtins_loaded = True
-        for module in BUILTIN_DESIGN_MODULES:
-            importlib.import_module(module)
+    if _builtins_loaded:
+        return
+    with _builtins_lock:  # a Dask worker with several threads may look designs up in two at once
+        if not _builtins_loaded:
+            for module in BUILTIN_DESIGN_MODULES:
+                importlib.import_module(module)
+            _builtins_loaded = True  # only once every module has registered its designs
 
 
 @dataclass
@@ -169,8 +174,8 @@ def base_dir_of(ctx) -> Path:
 
 
 def is_file_spec(path: str) -> bool:
-    """Whether the part of a design spec before ``:Class`` names a file (``file.py``, ``dir/file``), not a
-    module."""
+    """Whether the part of a design spec before ``:Class`` (or a ``--plugin``) names a file (``file.py``,
+    ``dir/file``), not a module."""
     return path.endswith(".py") or "/" in path or "\\" in path
 
 
@@ -238,16 +243,21 @@ def add_design_arguments(parser) -> None:
                         help="bus record a --design given as a class reads (default: the campaign designs' bus)")
 
 
-def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str, ...] = ()) -> tuple[str, ...]:
+def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str, ...] = (),
+                           compare: bool = False) -> tuple[str, ...]:
     """Design record ids for the command line's ``--design`` items, adding a record for each item that is not one.
 
     An item is a design record of ``db``, or a design given by name (``fes designs list``), ``module:Class``
     or ``path/to/file.py:Class``: for those a ``fdd.design`` record reading ``bus`` is added to ``db`` (which a
     campaign pickles to its workers). Without ``bus``, the bus the records ``like`` read (the campaign's own
-    designs) is used when they agree, else the database's only bus.
+    designs) is used when they agree, else the database's only bus. ``compare`` (``--compare``): the designs
+    ``like`` first, the items' beside them.
     """
-    if bus is not None and (bus not in db or db[bus].type != "bus"):  # given, and wrong: whatever it would serve
-        raise UsageError(f"--bus {bus}: no bus record {bus!r} in the database")
+    from .bus import given_bus
+
+    if compare and not items:
+        raise UsageError("--compare scores the --design ones beside the campaign's own: give --design")
+    given_bus(bus, db)  # given, and wrong: refused whatever it would serve
     if bus is None:
         buses = {link.to for rid in like if rid in db for link in db[rid].role_links("bus")}
         if len(buses) != 1:
@@ -272,7 +282,7 @@ def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str
             rec.id += "_"
         db.records[rec.id] = rec
         out.append(rec.id)
-    return tuple(dict.fromkeys(out))
+    return tuple(dict.fromkeys((*like, *out) if compare else out))
 
 
 def design_record(spec: str, bus: str, record_id: str | None = None, settings: dict | None = None,

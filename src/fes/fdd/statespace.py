@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import AssemblyError, UsageError
 from ..graph.block import BlockContext, Params, register_block
-from .api import Design, DesignBlock, Setting
+from .api import RULES, Design, DesignBlock, Setting
 from .evaluation import AdaptiveThreshold, Cusum, Latch, ThresholdConfirm
 
 DISCRETISATIONS = {"zoh": "zoh", "foh": "foh", "tustin": "bilinear"}
@@ -298,8 +298,8 @@ class StateSpaceDesign(Design):
         if len(filt.residuals) != filt.n_outputs:
             raise UsageError(f"{filt.source}: the filter has {filt.n_outputs} outputs but {len(filt.residuals)} "
                              "residual names are given")
-        if evaluation not in ("threshold", "adaptive", "cusum"):
-            raise UsageError(f"evaluation {evaluation!r}: expected threshold, adaptive or cusum")
+        if evaluation not in RULES:
+            raise UsageError(f"evaluation {evaluation!r}: expected {', '.join(RULES[:-1])} or {RULES[-1]}")
         if initial not in ("steady", "zero"):
             raise UsageError(f"initial {initial!r}: expected steady or zero")
         p = filt.n_outputs

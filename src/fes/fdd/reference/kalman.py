@@ -126,6 +126,7 @@ class KalmanCusum(GlobalFilter):
     authors = ("FES reference designs",)
     description = "Kalman filter with a fault state (left inboard aileron) and CUSUM on its estimate"
     residuals = ("f_ail_li", "cusum")
+    evaluation = "cusum"  # its threshold bounds the cumulative sum of the normalised estimate, not a residual
     n_states = len(STATES) + GlobalFilter.PREFILTER_STATES
     settings = {
         "noise_floor": Setting(0.5, "deg", "expected spread of the estimate in still air with the commands at trim"),
