@@ -230,3 +230,12 @@ def test_a_scenario_flown_at_each_runs_own_point_says_so(capsys):
     assert main(["scenarios", "sc_pl_fault_free"]) == 0
     out = capsys.readouterr().out
     assert "each run's own point of trim_lti_grid (initial.lti_grid)" in out and "nan" not in out
+
+
+def test_a_requirement_without_a_masking_time_says_it_takes_the_campaign_s():
+    from fes.db import load
+    from fes.systems.cli import requirement_summary
+
+    db = load()
+    assert requirement_summary(db["req_disturbance"]).endswith("the campaign's masking time")
+    assert requirement_summary(db["req_jamming"]).endswith("masking 5 s")

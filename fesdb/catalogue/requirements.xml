@@ -32,7 +32,8 @@
         <description>Faulty runs without a detection in the window allowed (ADDSAFE: none).</description>
       </parameter>
       <parameter name="masking_time" dimension="time" default="5" min="0">
-        <description>Time after the start during which alarms do not count (the trimmed start's transients).</description>
+        <description>Time after the start during which alarms do not count (the trimmed start's transients).
+          A record that gives none takes its campaign's masking time (the default here is not used).</description>
       </parameter>
       <parameter name="detection_time" dimension="time" default="0" min="0">
         <description>A bound on the largest detection time over the runs, stricter than the window (0: none).</description>

@@ -334,6 +334,8 @@ def record_to_dict(record: Record) -> dict:
                  "dimension": p.dimension}
         if p.expr:
             entry["expr"] = p.expr
+        if p.origin != "file":  # the catalogue's default, or a link: what the record itself did not say
+            entry["origin"] = p.origin
         if p.uncertainty is not None:
             entry["uncertainty"] = {"distribution": p.uncertainty.distribution,
                                     **{k: np.asarray(v).tolist() for k, v in p.uncertainty.args.items()}}

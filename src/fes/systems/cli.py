@@ -114,7 +114,9 @@ def requirement_summary(req) -> str:
     parts.append(f"{v('false_alarms'):g} false alarms")
     if parts[0] != "no alarm":
         parts.append(f"{v('missed_detections'):g} missed")
-    parts.append(f"masking {v('masking_time'):g} s")
+    masking = req.parameters.get("masking_time")
+    parts.append("the campaign's masking time" if masking is None or masking.origin == "default"
+                 else f"masking {v('masking_time'):g} s")
     return ", ".join(parts)
 
 
