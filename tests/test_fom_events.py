@@ -262,7 +262,7 @@ def test_excitation_unknown_without_the_command(tmp_path):
     d = a.document["designs"][0]
     assert [d["scenarios"][s]["excitation_unknown_runs"] for s in ("jam", "jam_logged", "run")] == [1, 0, 0]
     assert d["totals"]["excitation_unknown_runs"] == 1
-    assert [r["excited"] for r in a.per_run("mon")] == [None, False, False, None, None]
+    assert [r["excited"] for r in a.per_run("mon")] == ["unknown", False, False, None, None]
 
 
 def test_bad_files_are_clear_errors(tmp_path):

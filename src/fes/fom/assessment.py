@@ -19,6 +19,7 @@ from .. import __version__
 from . import matrix as mx
 from . import stats
 from .events import Context, DesignRuns, applicable, context, score_design
+from .faults import EXCITATION_UNKNOWN
 from .results import CampaignResults, load
 
 FOM_FORMAT = "fes-fom"
@@ -91,7 +92,7 @@ class Assessment:
                 "detection_time_s": dr.detection_time[i], "addressed": dr.addressed[i], "missed": dr.missed[i],
                 "isolated": None if np.isnan(dr.isolated[i]) else bool(dr.isolated[i] > 0.5),
                 "isolation_time_s": dr.isolation_time[i], "first_alarm": dr.first_alarm[i],
-                "excited": None if not dr.excited[i] >= 0.0 else bool(dr.excited[i] > 0.5),  # NaN: n/a; -1: unknown
+                "excited": _excitation(dr.excited[i]),
                 "exposure_s": dr.exposure_s[i],
                 "classified": None if dr.classified is None or np.isnan(dr.classified[i])
                 else bool(dr.classified[i] > 0.5),
@@ -99,6 +100,14 @@ class Assessment:
                                                                                  dr.estimation_rms[i])),
             }))
         return rows
+
+
+def _excitation(value: float) -> bool | str | None:
+    """A run's excitation in JSON: true or false, "unknown" where the command was not logged, null where it
+    does not apply (a fault-free run, a fault that excites itself)."""
+    if value == EXCITATION_UNKNOWN:
+        return "unknown"
+    return None if np.isnan(value) else bool(value > 0.5)
 
 
 def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int = 4) -> Assessment:
