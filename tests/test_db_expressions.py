@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
-from fes.db.expressions import ExpressionError, parse
+from fes.db.expressions import FREE, ExpressionError, parse
 
 RCAM_INERTIA = np.array([[40.07, 0, -2.0923], [0, 64, 0], [-2.0923, 0, 99.92]])
 
@@ -130,3 +132,35 @@ def test_an_underflow_is_a_finite_value():
     """A term that underflows rounds to zero (or a subnormal): the expression is finite and evaluates."""
     out = parse("[x * 2, x ** 2000, exp(-800)]").evaluate({"x": np.array([0.5])})
     assert out[0, 0] == 1.0 and out[0, 1] == 0.5**2000 == 0.0 and 0.0 <= out[0, 2] < 1e-300
+
+
+DIMS = {"alt": "length", "h": "length", "tau": "time", "k": "dimensionless", "mass": "mass", "phi": "angle"}
+
+
+@pytest.mark.parametrize("text, dimension", [
+    ("alt", "length"),
+    ("alt + 100", "length"),                 # a number takes its neighbour's dimension
+    ("-(h - alt) * k", "length"),            # a dimensionless factor keeps it
+    ("[tau, 2 * k * tau, 0.5]", "time"),
+    ("max(alt, h, 10)", "length"),
+    ("deg(3) + phi", "angle"),
+    ("atan2(alt, h)", "angle"),
+    ("phi + k", "angle"),                    # a radian is dimensionless
+    ("2 * pi", FREE),
+    ("mass * [[40.07, 0], [0, 64]]", None),  # the numbers may carry a unit: undecided
+    ("alt * h", None),
+    ("sqrt(alt)", None),
+    ("k ** 2", "dimensionless"),
+])
+def test_dimension_of_an_expression(text, dimension):
+    assert parse(text).dimension(DIMS) == dimension
+
+
+@pytest.mark.parametrize("text, message", [
+    ("alt + tau", "joins length and time in '+'"),
+    ("[alt, tau]", "joins length and time in a list"),
+    ("min(mass, k * alt)", "joins mass and length in min()"),
+])
+def test_sums_of_two_dimensions_are_refused(text, message):
+    with pytest.raises(ExpressionError, match=re.escape(message)):
+        parse(text).dimension(DIMS)

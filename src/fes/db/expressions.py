@@ -195,6 +195,81 @@ class Expression:
             raise ExpressionError(f"{self.text!r} does not evaluate to a finite value")
         return out
 
+    def dimension(self, dims: Mapping[str, str]) -> str | None:
+        """The physical dimension (:mod:`fes.db.units`) of the value, where the dimensions ``dims`` of the names
+        decide it; None where they do not, and :data:`FREE` where the value is a bare number.
+
+        A name gives its dimension; ``+ -``, a sign, ``abs min max`` and a list keep the one their operands
+        share (a number takes its neighbour's: ``altitude + 100`` is a length); a product or quotient with a
+        dimensionless factor keeps the other's; ``deg`` and the inverse trigonometric functions give an angle,
+        ``exp log sin cos tan`` a dimensionless value. Any other product, a power and ``sqrt`` decide nothing
+        (the vocabulary has no algebra of dimensions, and a number in ``mass * [[40.07]]`` may carry one).
+        Raises :class:`ExpressionError` where a sum, a list or ``min``/``max`` joins two dimensions."""
+        try:
+            return _Dimensions(dims).visit(self._tree.body)
+        except ExpressionError as exc:
+            raise ExpressionError(f"expression {self.text!r} {exc.message}", exc.offset) from None
+
+
+#: the dimension of a bare number: whatever its context needs
+FREE = ""
+
+
+def same_dimension(a: str, b: str) -> bool:
+    """Whether values of dimensions ``a`` and ``b`` may meet (in a sum, or as a parameter's value)."""
+    # a radian is dimensionless in SI: an angle and a plain number may meet
+    return a == b or {a, b} == {"angle", "dimensionless"}
+
+
+class _Dimensions:
+    """:meth:`Expression.dimension`'s walk: a node's dimension, :data:`FREE`, or None (undecided)."""
+
+    def __init__(self, dims: Mapping[str, str]):
+        self.dims = dims
+
+    def joined(self, items: list[str | None], node: ast.AST, what: str) -> str | None:
+        known = [d for d in items if d]
+        for d in known[1:]:
+            if not same_dimension(d, known[0]):
+                raise ExpressionError(f"joins {known[0].replace('_', ' ')} and {d.replace('_', ' ')} in {what}",
+                                      getattr(node, "col_offset", None))
+        if known:
+            return known[0]
+        return FREE if all(d == FREE for d in items) else None
+
+    def visit(self, node: ast.AST) -> str | None:
+        if isinstance(node, ast.Constant):
+            return FREE
+        if isinstance(node, (ast.Name, ast.Attribute)):
+            return self.dims.get(_dotted(node), FREE)  # pi
+        if isinstance(node, ast.UnaryOp):
+            return self.visit(node.operand)
+        if isinstance(node, ast.List):
+            return self.joined([self.visit(e) for e in node.elts], node, "a list")
+        if isinstance(node, ast.BinOp):
+            a, b = self.visit(node.left), self.visit(node.right)
+            op = type(node.op)
+            if op in (ast.Add, ast.Sub):
+                return self.joined([a, b], node, f"{_BINARY[op][0]!r}")
+            if a == FREE and b == FREE:
+                return FREE
+            if op is ast.Div:
+                return a if b == "dimensionless" else None
+            if op is ast.Pow:
+                return "dimensionless" if a == "dimensionless" else None
+            return a if b == "dimensionless" else b if a == "dimensionless" else None  # * and @
+        if isinstance(node, ast.Call):
+            name = node.func.id
+            args = [self.visit(a) for a in node.args]
+            if name in ("abs", "min", "max"):
+                return self.joined(args, node, f"{name}()")
+            if name in ("deg", "asin", "acos", "atan", "atan2"):
+                return "angle"
+            if name in ("exp", "log", "sin", "cos", "tan"):
+                return "dimensionless"
+            return FREE if all(d == FREE for d in args) else None
+        return None
+
 
 class _Evaluator:
     def __init__(self, env: Mapping[str, np.ndarray]):

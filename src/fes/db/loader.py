@@ -24,7 +24,7 @@ from ..errors import DatabaseError, Location, ProblemList
 from . import distributions as dist
 from .catalogue import (ANY_UNIT, children, describe_shape, description, fit_rank, local, read_catalogue, shape_matches,
                         fractions, suggest, whole)
-from .expressions import ExpressionError, parse
+from .expressions import ExpressionError, parse, same_dimension
 from .model import Database, JointUncertainty, Link, Parameter, Record, RecordType, Table, Uncertainty
 from .model import SourceFile as FileInfo
 from .schema import schema_path, shipped_database_dir, validate
@@ -840,11 +840,18 @@ class _Builder:
             value = np.array(tp, dtype=float)
             what = f"the linked value of {deps[0]}"
         else:
-            env = {}
+            env, dims = {}, {}
             for n in parse(p.expr).names:
                 target = n if "." in n else f"{rid}.{n}"
                 env[n] = np.asarray(self.db.value(target), dtype=float)[None]
+                dims[n] = self.db.records[target.split(".", 1)[0]].parameters[target.split(".", 1)[1]].dimension
             try:
+                dimension = parse(p.expr).dimension(dims)
+                # a dimensionless parameter (a source's value, a gain) takes a value of any dimension
+                if dimension and spec.dimension != "dimensionless" and not same_dimension(dimension, spec.dimension):
+                    self.add(loc, f"{q}: expression {p.expr!r} is {_article(dimension)}, but {name!r} of "
+                             f"{record.type} is {_article(spec.dimension)}", "unit")
+                    return False
                 value = parse(p.expr).evaluate(env)[0]
             except ExpressionError as exc:
                 self.add(loc, f"{q}: {exc.message}", "expression")

@@ -186,6 +186,17 @@ CASES: dict[str, tuple[list[str], str]] = {
       <parameter name="time_constant" value="0.1" unit="s"/>
       <parameter name="M" expr="[1, 2, xcg]"/>@@
     </record>"""),
+    "expression_wrong_dimension": (["expression 'time_constant' is time, but 'rate_limit' of t.servo is angular rate"],
+                                   f"""
+    {S}
+      <parameter name="time_constant" value="0.1" unit="s"/>
+      <parameter name="rate_limit" expr="time_constant" unit="rad/s"/>@@
+    </record>"""),
+    "expression_adds_dimensions": (["s1.gain: expression 'time_constant + mass' joins time and mass in '+'"], f"""
+    {S}
+      <parameter name="time_constant" value="0.1" unit="s"/>
+      <parameter name="gain" expr="time_constant + mass"/>@@
+    </record>"""),
     "expression_unsafe": (["only these functions may be called"], f"""
     {S}
       <parameter name="time_constant" value="0.1" unit="s"/>
