@@ -1,11 +1,14 @@
 """Running campaigns: the same results on every executor, the results file, replay, design groups, resume."""
 
 import json
+import os
+import tempfile
 
 import h5py
 import numpy as np
 import pytest
 
+from fes import kernels
 from fes.campaign.executors import DaskExecutor, ProcessExecutor, SerialExecutor
 from fes.campaign.replay import replay
 from fes.campaign.store import ResultsFile, parts_dir, status_summary
@@ -241,6 +244,28 @@ def test_a_lost_scheduler_stops_the_campaign_with_its_chunks_kept(serial, tmp_pa
     summary = run("toy_mc", out, executor=SerialExecutor(), resume=True)
     assert summary.counts == {"ok": 14}
     assert_same_results(serial, out)
+
+
+@pytest.mark.skipif(not kernels.enabled(), reason="the compiled kernels are not in use: nothing to warm")
+def test_each_dask_worker_flies_a_share_of_the_warm_up():
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    from fes.campaign.executors import WorkerPayload
+    from fes.campaign.runner import plan_campaign, warm_up_chunk
+
+    from campaign_support import toy_db
+
+    plan = plan_campaign(toy_db(), spec("toy_mc"))
+    executor = DaskExecutor(local_workers=2)
+    try:
+        executor.start(WorkerPayload(toy_db(), (PLUGIN,)))
+        executor.warm_up(warm_up_chunk(plan, range(len(plan.layout.chunks))))
+        done = [f.result() for f in executor._warming]
+        lock = os.path.join(tempfile.gettempdir(), f"fes-warm-up-{executor._plugin}.lock")
+    finally:
+        executor.close()
+    assert len({address for address, _, _ in done}) == 2  # one share on each worker
+    assert [error for _, _, error in done] == ["", ""] and all(seconds > 0 for _, seconds, _ in done)
+    assert not os.path.exists(lock)  # removed by the shares once they are done
 
 
 def test_a_worker_with_another_fes_refuses_the_campaign_and_an_empty_cluster_is_said(capsys):

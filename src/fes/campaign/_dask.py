@@ -10,6 +10,7 @@ name of its own, the payload is kept under it, and each task names the payload i
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import socket
@@ -67,3 +68,29 @@ def run_chunk(task, name: str):
                        "(the worker's log says why)")
     with _ONE_CHUNK:
         return run_task(STATE[name].db, task)
+
+
+def warm_up(share, name: str) -> tuple[str, float, str]:
+    """Runs on a Dask worker before its first chunk: its share of the JIT cache's warm-up
+    (:func:`fes.campaign.warmup.warm`), with the lock file ``share.lock`` (a bare name) in the worker's own
+    temporary folder, which the workers of one host share. Returns the worker's address, the seconds it took
+    and the error that stopped it ("" if none); nothing where the campaign is not installed (its chunks say
+    why)."""
+    import dataclasses
+    import tempfile
+
+    from distributed import get_worker
+
+    from .warmup import warm
+
+    where = get_worker().address
+    if name not in STATE:
+        return where, 0.0, "the campaign is not installed on this worker"
+    lock = None if share.lock is None else os.path.join(tempfile.gettempdir(), share.lock)
+    with _ONE_CHUNK:
+        seconds, error = warm(STATE[name].db, dataclasses.replace(share, lock=lock))
+    if lock is not None:  # done, and so is the first share: one that opens the lock now has nothing to wait for
+        with contextlib.suppress(OSError):
+            os.unlink(lock)
+    return where, seconds, error
+

@@ -375,6 +375,7 @@ class DaskExecutor(Executor):
         self._cluster = None
         self._client = None
         self._plugin = None
+        self._warming: list = []  # the warm-up's futures, held until the campaign ends (a released one is dropped)
 
     def start(self, payload: WorkerPayload) -> None:
         import logging
@@ -406,6 +407,20 @@ class DaskExecutor(Executor):
         self._plugin = f"fes-campaign-{uuid.uuid4().hex}"
         self._client.register_plugin(CampaignPayload(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL),
                                                      self._plugin))
+
+    def warm_up(self, task) -> None:
+        """A share of the warm-up (:mod:`fes.campaign.warmup`) for each worker that has joined, before its first
+        chunk; the workers of one host share the lock in their temporary folder (and, where they share an
+        install, the compilation), those on other hosts each compile what they fly."""
+        from ._dask import warm_up
+        from .warmup import shares
+
+        workers = sorted(self._client.scheduler_info().get("workers", {}))
+        lock = f"fes-warm-up-{self._plugin}.lock"
+        for address, share in zip(workers, shares(task, len(workers), lock)):
+            self._warming.append(self._client.submit(warm_up, share, self._plugin, workers=[address],
+                                                     allow_other_workers=False, pure=False, retries=0,
+                                                     priority=1))
 
     def map(self, tasks: Iterable) -> Iterator:
         from distributed import as_completed
@@ -455,6 +470,9 @@ class DaskExecutor(Executor):
                 "scheduler": self.scheduler or f"LocalCluster({self.local_workers})"}
 
     def close(self) -> None:
+        for fut in self._warming:
+            fut.release()
+        self._warming = []
         if self._client is not None:
             if self._plugin is not None and self._cluster is None:  # a scheduler that others go on using
                 with contextlib.suppress(Exception):  # (a lost scheduler: nothing to take back)

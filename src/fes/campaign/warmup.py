@@ -12,6 +12,10 @@ workers fly a small copy of one chunk instead (two runs, a few steps), each comp
   reaches them; it then waits for the lock, and loads RCAM's step from the cache instead of compiling it too;
 - any other worker waits for the lock.
 
+Local worker processes get their shares through their pipes, Dask workers as tasks bound to each worker that
+has joined, with the lock in each host's temporary folder (:func:`fes.campaign._dask.warm_up`): the workers of
+one host that share an install share the compilation, those on other hosts each compile what they fly.
+
 Nothing is shared but numba's cache on disk, so the results are what they would have been. With a warm
 cache a warm-up costs a worker the small copy's assembly, some tenths of a second. A warm-up that fails is
 ignored: the chunk it copies reports any real problem.
