@@ -396,7 +396,7 @@ class DaskExecutor(Executor):
                 self._client = Client(self.scheduler, timeout=10)
             except (OSError, TimeoutError, ValueError) as exc:
                 raise UsageError(f"cannot connect to the Dask scheduler at {self.scheduler}: {exc}") from None
-            joined = len(self._client.scheduler_info().get("workers", {}))
+            joined = len(self._joined())
             if not joined:
                 print(f"fes: no worker has joined the Dask scheduler at {self.scheduler} yet; the campaign starts "
                       "when one does (Ctrl-C stops it)", file=sys.stderr)
@@ -408,6 +408,15 @@ class DaskExecutor(Executor):
         self._client.register_plugin(CampaignPayload(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL),
                                                      self._plugin))
 
+    def _joined(self) -> dict:
+        """The workers that have joined, by address: all of them (some versions of distributed list five unless
+        asked for more; older ones take no such argument)."""
+        try:
+            info = self._client.scheduler_info(n_workers=-1)
+        except TypeError:
+            info = self._client.scheduler_info()
+        return info.get("workers", {})
+
     def warm_up(self, task) -> None:
         """A share of the warm-up (:mod:`fes.campaign.warmup`) for each worker that has joined, before its first
         chunk; the workers of one host share the lock in their temporary folder (and, where they share an
@@ -415,7 +424,7 @@ class DaskExecutor(Executor):
         from ._dask import warm_up
         from .warmup import shares
 
-        workers = sorted(self._client.scheduler_info().get("workers", {}))
+        workers = sorted(self._joined())
         lock = f"fes-warm-up-{self._plugin}.lock"
         for address, share in zip(workers, shares(task, len(workers), lock)):
             self._warming.append(self._client.submit(warm_up, share, self._plugin, workers=[address],
@@ -433,7 +442,7 @@ class DaskExecutor(Executor):
 
         def window():  # two chunks in flight per worker, as many as have joined by now (a cluster that scales)
             if self._cluster is None:
-                self.workers = max(1, len(self._client.scheduler_info().get("workers", {})), self.workers)
+                self.workers = max(1, len(self._joined()), self.workers)
             return max(2, 2 * self.workers)
 
         def submit(n):
