@@ -842,9 +842,10 @@ class _Builder:
         else:
             env, dims = {}, {}
             for n in parse(p.expr).names:
-                target = n if "." in n else f"{rid}.{n}"
-                env[n] = np.asarray(self.db.value(target), dtype=float)[None]
-                dims[n] = self.db.records[target.split(".", 1)[0]].parameters[target.split(".", 1)[1]].dimension
+                target_id, target_name = (n if "." in n else f"{rid}.{n}").split(".", 1)
+                target = self.db.records[target_id].parameters[target_name]
+                env[n] = np.asarray(target.value, dtype=float)[None]
+                dims[n] = target.dimension
             try:
                 dimension = parse(p.expr).dimension(dims)
                 # a dimensionless parameter (a source's value, a gain) takes a value of any dimension
