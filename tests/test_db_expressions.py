@@ -134,7 +134,8 @@ def test_an_underflow_is_a_finite_value():
     assert out[0, 0] == 1.0 and out[0, 1] == 0.5**2000 == 0.0 and 0.0 <= out[0, 2] < 1e-300
 
 
-DIMS = {"alt": "length", "h": "length", "tau": "time", "k": "dimensionless", "mass": "mass", "phi": "angle"}
+DIMS = {"alt": "length", "h": "length", "tau": "time", "k": "dimensionless", "mass": "mass", "phi": "angle",
+        "p": "angular_rate", "r": "per_time"}
 
 
 @pytest.mark.parametrize("text, dimension", [
@@ -144,8 +145,10 @@ DIMS = {"alt": "length", "h": "length", "tau": "time", "k": "dimensionless", "ma
     ("[tau, 2 * k * tau, 0.5]", "time"),
     ("max(alt, h, 10)", "length"),
     ("deg(3) + phi", "angle"),
+    ("deg(25)", FREE),                       # a number in degrees: an angle, or a rate with unit="1/s"
     ("atan2(alt, h)", "angle"),
     ("phi + k", "angle"),                    # a radian is dimensionless
+    ("[p, r]", "angular_rate"),              # and so is a radian per second: both are 1/s
     ("2 * pi", FREE),
     ("mass * [[40.07, 0], [0, 64]]", None),  # the numbers may carry a unit: undecided
     ("alt * h", None),

@@ -199,10 +199,10 @@ class Expression:
         """The physical dimension (:mod:`fes.db.units`) of the value, where the dimensions ``dims`` of the names
         decide it; None where they do not, and :data:`FREE` where the value is a bare number.
 
-        A name gives its dimension; ``+ -``, a sign, ``abs min max`` and a list keep the one their operands
-        share (a number takes its neighbour's: ``altitude + 100`` is a length); a product or quotient with a
-        dimensionless factor keeps the other's; ``deg`` and the inverse trigonometric functions give an angle,
-        ``exp log sin cos tan`` a dimensionless value. Any other product, a power and ``sqrt`` decide nothing
+        A name gives its dimension; ``+ -``, a sign, ``abs min max deg`` and a list keep the one their operands
+        share (a number takes its neighbour's: ``altitude + 100`` is a length, and ``deg(25)`` is a number
+        that may be a rate in deg/s); a product or quotient with a dimensionless factor keeps the other's;
+        the inverse trigonometric functions give an angle, ``exp log sin cos tan`` a dimensionless value. Any other product, a power and ``sqrt`` decide nothing
         (the vocabulary has no algebra of dimensions, and a number in ``mass * [[40.07]]`` may carry one).
         Raises :class:`ExpressionError` where a sum, a list or ``min``/``max`` joins two dimensions."""
         try:
@@ -215,10 +215,15 @@ class Expression:
 FREE = ""
 
 
+#: dimensions that are one in SI, a radian being dimensionless: an angle and a plain number may meet, and so
+#: may an angular rate and a generic block's rate (signal units per second)
+_SI_DIMENSION = {"angle": "dimensionless", "per_angle": "dimensionless", "angular_rate": "per_time",
+                 "frequency": "per_time"}
+
+
 def same_dimension(a: str, b: str) -> bool:
     """Whether values of dimensions ``a`` and ``b`` may meet (in a sum, or as a parameter's value)."""
-    # a radian is dimensionless in SI: an angle and a plain number may meet
-    return a == b or {a, b} == {"angle", "dimensionless"}
+    return _SI_DIMENSION.get(a, a) == _SI_DIMENSION.get(b, b)
 
 
 class _Dimensions:
@@ -261,9 +266,9 @@ class _Dimensions:
         if isinstance(node, ast.Call):
             name = node.func.id
             args = [self.visit(a) for a in node.args]
-            if name in ("abs", "min", "max"):
+            if name in ("abs", "min", "max", "deg"):  # deg scales its argument: deg(25) may be 25 deg/s
                 return self.joined(args, node, f"{name}()")
-            if name in ("deg", "asin", "acos", "atan", "atan2"):
+            if name in ("asin", "acos", "atan", "atan2"):
                 return "angle"
             if name in ("exp", "log", "sin", "cos", "tan"):
                 return "dimensionless"
