@@ -193,10 +193,9 @@ def _addresses_an_active_fault(res: CampaignResults, ctx: Context, alarm_names, 
         mine = np.array([any(alarm_addresses(a, f) for a in alarm_names) for f in rf.faults], dtype=bool)
         if not mine.any():
             continue
-        rows_of = np.full(res.n_runs, -1, dtype=np.int64)
-        rows_of[np.asarray(res.scenarios[sid].runs, dtype=np.int64)] = np.arange(res.scenarios[sid].n_rows)
-        here = np.flatnonzero(rows_of[run] >= 0)
-        out[here] = rf.active[rows_of[run[here]]][:, mine].any(axis=1)
+        rows = res.rows_in(sid, run)
+        here = np.flatnonzero(rows >= 0)
+        out[here] = rf.active[rows[here]][:, mine].any(axis=1)
     return out
 
 
@@ -292,12 +291,10 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
         if not rf.faults:
             continue
         M = np.array([[f.names(a) for a in alarm_names] for f in rf.faults], dtype=bool).reshape(len(rf.faults), -1)
-        sc = res.scenarios[sid]
-        rows_of = np.full(n, -1, dtype=np.int64)
-        rows_of[np.asarray(sc.runs, dtype=np.int64)] = np.arange(sc.n_rows)
-        mine_here = np.flatnonzero(rows_of[run] >= 0)
+        rows = res.rows_in(sid, run)
+        mine_here = np.flatnonzero(rows >= 0)
         if mine_here.size and n_alarms:
-            act = rf.active[rows_of[run[mine_here]]]
+            act = rf.active[rows[mine_here]]
             names_fault[mine_here] = (act.astype(int) @ M.astype(int)) > 0
     isolating = np.array([a.partition(".")[0] != DETECT_ONLY for a in alarm_names] or [False], dtype=bool)
     cand = in_window & isolating[e_alarm] if n_alarms else in_window & False
@@ -368,12 +365,11 @@ def _estimation(res: CampaignResults, ctx: Context, info: dict, run, ok, det_abs
         sc = res.scenarios[sid]
         if signal not in sc.trace_names or not rf.faults:
             continue
-        rows_of = np.full(res.n_runs, -1, dtype=np.int64)
-        rows_of[np.asarray(sc.runs, dtype=np.int64)] = np.arange(sc.n_rows)
-        here = np.flatnonzero((rows_of[run] >= 0) & ok & np.isfinite(det_abs))
+        rows = res.rows_in(sid, run)
+        here = np.flatnonzero((rows >= 0) & ok & np.isfinite(det_abs))
         if here.size == 0:
             continue
-        rows = rows_of[run[here]]
+        rows = rows[here]
         y = np.asarray(res.traces(sid, signal, rows), dtype=float).reshape(len(rows), len(sc.time), -1)
         t = np.asarray(sc.time, dtype=float)
         after = t[None, :] >= det_abs[here][:, None]

@@ -171,6 +171,14 @@ class CampaignResults:
     def scenario_of_run(self) -> np.ndarray:
         return self.runs["scenario"]
 
+    def rows_in(self, scenario: str, run) -> np.ndarray:
+        """Per run id of ``run``: its row in ``scenario`` (an index into the scenario's traces and parameters),
+        -1 for a run of another scenario."""
+        sc = self.scenarios[scenario]
+        rows_of = np.full(self.n_runs, -1, dtype=np.int64)
+        rows_of[np.asarray(sc.runs, dtype=np.int64)] = np.arange(sc.n_rows)
+        return rows_of[np.asarray(run, dtype=np.int64)]
+
     # -- traces ---------------------------------------------------------------------------------------------
     def traces(self, scenario: str, signal: str, rows=None) -> np.ndarray:
         """The stored (decimated, float32) trace of ``signal`` for rows ``rows`` of ``scenario``: (n, T, ...)."""

@@ -175,12 +175,10 @@ def robustness(res, dr: DesignRuns, scenario: str, bins: int = 4) -> list[dict]:
     and, per bin, the runs, false-alarm runs, missed detections and the detection-time statistics.
     """
     sc = res.scenarios[scenario]
-    rows_of = np.full(res.n_runs, -1, dtype=np.int64)
-    rows_of[np.asarray(sc.runs, dtype=np.int64)] = np.arange(sc.n_rows)
     here = (dr.scenario == scenario) & dr.scored
     if not here.any():
         return []
-    rows = rows_of[dr.run[here]]
+    rows = res.rows_in(scenario, dr.run[here])
     sub = dr.select(here)
     out = []
     for name in sorted(sc.parameters):
