@@ -73,7 +73,7 @@ def register(sub) -> None:
 
 
 def _benchmark(args) -> int:
-    from .campaign.cli import absolute_paths_for_scheduler
+    from .campaign.cli import absolute_paths_for_scheduler, stopped
     from .campaign.executors import ClusterError, make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
@@ -117,11 +117,8 @@ def _benchmark(args) -> int:
     try:
         summary = run_campaign(db, spec, results, executor=executor, resume=resume,
                                progress=False if args.quiet else None, plugins=args.plugin, db_paths=args.db)
-    except (KeyboardInterrupt, ClusterError) as exc:  # stopped from outside the runs: what is done is kept
-        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else str(exc)
-        print(f"fes benchmark: {why}; finished chunks are kept in {parts_dir(results)}; run the same command "
-              "again to complete the campaign", file=sys.stderr)
-        return 130 if isinstance(exc, KeyboardInterrupt) else exc.exit_code
+    except (KeyboardInterrupt, ClusterError) as exc:
+        return stopped("fes benchmark", exc, parts_dir(results), "run the same command again to complete the campaign")
     except FesError as exc:
         if made and not any(out.iterdir()):  # refused before anything was written: no empty folder left behind
             out.rmdir()

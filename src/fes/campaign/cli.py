@@ -108,17 +108,24 @@ def _run(args) -> int:
         summary = run_campaign(db, campaign, args.output, executor=executor, resume=args.resume,
                                progress=False if args.quiet else None, plugins=args.plugin, db_paths=args.db,
                                max_attempts=attempts)
-    except (KeyboardInterrupt, ClusterError) as exc:  # stopped from outside the runs: what is done is kept
-        why = "interrupted" if isinstance(exc, KeyboardInterrupt) else str(exc)
-        print(f"fes campaign run: {why}; the finished chunks are kept in {parts_dir(args.output)}; "
-              f"complete the campaign with the same command and --resume", file=sys.stderr)
-        return 130 if isinstance(exc, KeyboardInterrupt) else exc.exit_code
+    except (KeyboardInterrupt, ClusterError) as exc:
+        return stopped("fes campaign run", exc, parts_dir(args.output),
+                       "complete the campaign with the same command and --resume")
     if not args.quiet:
         print(summary.line())
         res = ResultsFile(summary.output)
         for line in design_failure_lines(res.designs, res.run_designs):
             print(f"fes campaign run: {line}", file=sys.stderr)
     return 0
+
+
+def stopped(command: str, exc: BaseException, parts, then: str) -> int:
+    """Say that a campaign was stopped from outside its runs (Ctrl-C, or a :class:`ClusterError`), with the
+    folder ``parts`` that keeps its finished chunks and what to do ``then``; the exit code (130 for Ctrl-C)."""
+    interrupted = isinstance(exc, KeyboardInterrupt)
+    print(f"{command}: {'interrupted' if interrupted else exc}; the finished chunks are kept in {parts}; {then}",
+          file=sys.stderr)
+    return 130 if interrupted else exc.exit_code
 
 
 def absolute_paths_for_scheduler(args) -> None:
