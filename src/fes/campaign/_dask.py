@@ -38,7 +38,7 @@ class CampaignPayload(WorkerPlugin):
         self.version = __version__
 
     def setup(self, worker) -> None:
-        from .. import __version__
+        from .. import __version__, files
         from ..errors import FesError
         from ..graph.block import registered_types
         from .worker import import_plugins
@@ -48,6 +48,7 @@ class CampaignPayload(WorkerPlugin):
             raise FesError(f"{where}: FES {__version__}, the driver's is {self.version}; install the same version")
         payload = pickle.loads(self.payload)
         try:
+            files.install(payload.files)  # the driver's files where this machine's are missing or differ
             import_plugins(payload.plugins)
         except FesError as exc:  # where it failed: this worker, not the driver
             raise FesError(f"{where}: {exc}") from None

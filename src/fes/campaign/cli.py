@@ -130,8 +130,8 @@ def stopped(command: str, exc: BaseException, parts, then: str) -> int:
 
 def absolute_paths_for_scheduler(args) -> None:
     """Relative paths as absolute ones: a Dask scheduler's workers run in folders of their own, where a plugin
-    file, a design file or a record's file given relative to this folder would not be found (they must be at
-    the same paths on the workers' machines)."""
+    file, a design file or a record's file given relative to this folder would not be found. (The driver
+    sends those files' contents with the campaign, by these paths: :mod:`fes.files`.)"""
     from ..fdd.registry import is_file_spec, spec_path
 
     args.db = [str(Path(p).resolve()) for p in args.db] if args.db else args.db

@@ -39,10 +39,12 @@ THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"
 
 @dataclass
 class WorkerPayload:
-    """What every worker needs before its first chunk: the database and the plugin modules to import."""
+    """What every worker needs before its first chunk: the database and the plugin modules to import; for
+    workers on other machines, the contents of the files they read by the driver's paths (:mod:`fes.files`)."""
 
     db: object
     plugins: tuple[str, ...] = field(default_factory=tuple)
+    files: dict[str, bytes] = field(default_factory=dict)
 
 
 @contextlib.contextmanager
@@ -401,8 +403,11 @@ class DaskExecutor(Executor):
                 print(f"fes: no worker has joined the Dask scheduler at {self.scheduler} yet; the campaign starts "
                       "when one does (Ctrl-C stops it)", file=sys.stderr)
             self.workers = max(1, joined)
+        from .. import files
         from ._dask import CampaignPayload
 
+        # the plugin, design and filter files go with the database: a worker elsewhere may not have them
+        payload = replace(payload, files=files.gather(payload.db, payload.plugins))
         # a name of this campaign's own: another campaign on the same scheduler installs its own payload
         self._plugin = f"fes-campaign-{uuid.uuid4().hex}"
         self._client.register_plugin(CampaignPayload(pickle.dumps(payload, protocol=pickle.HIGHEST_PROTOCOL),

@@ -501,15 +501,17 @@ def import_plugins(plugins: Sequence[str]) -> None:
     import importlib.util
     import sys
 
+    from .. import files
     from ..fdd.registry import is_file_spec
 
     for item in plugins:
         if is_file_spec(item):
             path = os.path.realpath(item)
-            if not os.path.isfile(path):
+            source = files.local(path)  # (a Dask worker elsewhere: the driver's copy)
+            if not source.is_file():
                 raise FesError(f"plugin {item!r}: no such file")
-            name = "fes_plugin_" + hashlib.sha1(path.encode()).hexdigest()[:12]
-            with open(path, "rb") as f:
+            name = "fes_plugin_" + hashlib.sha1(path.encode()).hexdigest()[:12]  # the driver's name everywhere
+            with open(source, "rb") as f:
                 digest = hashlib.sha256(f.read()).hexdigest()
             if name in sys.modules:
                 if _PLUGIN_DIGESTS.get(name, digest) != digest:  # its blocks are registered: no second import
@@ -517,7 +519,7 @@ def import_plugins(plugins: Sequence[str]) -> None:
                                    "(a Dask worker keeps the modules it imported)")
                 continue
             _PLUGIN_DIGESTS[name] = digest
-            spec = importlib.util.spec_from_file_location(name, path)
+            spec = importlib.util.spec_from_file_location(name, source)
             module = importlib.util.module_from_spec(spec)
             sys.modules[name] = module
             try:

@@ -95,6 +95,7 @@ def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
     without importing anything here (the design's code runs in the worker only); none for a registered name."""
     import sys
 
+    from .. import files
     from .registry import is_file_spec, spec_path
 
     target = spec.strip().rpartition(":")[0]
@@ -102,7 +103,7 @@ def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
         return ()
     if is_file_spec(target):
         p = spec_path(target, base_dir)
-        return (p,) if p.is_file() else ()
+        return (p,) if files.local(p).is_file() else ()
     parts = target.split(".")
     for folder in sys.path:
         base = Path(folder or ".").joinpath(*parts)
@@ -141,8 +142,11 @@ class IsolatedDesign(Design):
         start_timeout = max(self.timeout, START_TIMEOUT) if start_timeout is None else float(start_timeout)
         ctx = mp.get_context("spawn")
         self._conn, child = ctx.Pipe(duplex=True)
+        from .. import files
+
         self._proc = ctx.Process(target=_serve, args=(child, spec, str(base_dir) if base_dir else None,
-                                                      memory_limit), daemon=True, name=f"fes-design {spec}")
+                                                      memory_limit, files.copies()),
+                                 daemon=True, name=f"fes-design {spec}")  # fmt: skip
         self._proc.start()
         child.close()
         self._finalizer = weakref.finalize(self, _stop, self._proc, self._conn)
@@ -243,8 +247,9 @@ def _stop(proc, conn) -> None:
 # -- the worker's side ---------------------------------------------------------------------------------------------
 
 
-def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None) -> None:
-    """The worker: import the design, report its declarations, then answer reset and step messages."""
+def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copies=None) -> None:
+    """The worker: import the design (``copies``: the parent's copies of the driver's files, see
+    :mod:`fes.files`), report its declarations, then answer reset and step messages."""
     if memory_limit:
         try:
             import resource
@@ -252,8 +257,10 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None) -> N
             resource.setrlimit(resource.RLIMIT_AS, (int(memory_limit), int(memory_limit)))
         except (ImportError, ValueError, OSError):
             pass
+    from .. import files
     from .registry import design_from_spec
 
+    files.use(copies or {})
     try:
         design = design_from_spec(spec, base_dir=base_dir)
         info = design.info()

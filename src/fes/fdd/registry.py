@@ -186,18 +186,22 @@ def spec_path(path: str, base_dir=None) -> Path:
 
 
 def _from_file(path: str, attr: str, base_dir) -> type[Design]:
+    from .. import files
+
     p = spec_path(path, base_dir)
-    if not p.is_file():
+    source = files.local(p)  # (a Dask worker elsewhere: the driver's copy)
+    if not source.is_file():
         raise UsageError(f"design {path}:{attr}: no such file {str(p)!r}")
-    module = _import_file(str(p), p.stat().st_mtime_ns)
+    module = _import_file(str(p), str(source), source.stat().st_mtime_ns)
     return _checked(_attribute(module, attr, f"{path}:{attr}"), f"{path}:{attr}")
 
 
 @lru_cache(maxsize=64)
-def _import_file(path: str, mtime_ns: int):
-    """Import a design file once per content version, as a module of its own (so classes pickle by name)."""
+def _import_file(path: str, source: str, mtime_ns: int):
+    """Import the design file ``path`` (read from ``source``, its copy or itself) once per content version, as
+    a module of its own named after ``path`` (so classes pickle by name)."""
     name = "fes_design_" + hashlib.sha1(path.encode()).hexdigest()[:12]
-    spec = importlib.util.spec_from_file_location(name, path)
+    spec = importlib.util.spec_from_file_location(name, source)
     if spec is None or spec.loader is None:
         raise UsageError(f"{path}: cannot be imported as Python")
     module = importlib.util.module_from_spec(spec)

@@ -396,6 +396,7 @@ class StateSpaceDesignBlock(DesignBlock):
 
     @classmethod
     def make_design(cls, params: Params, ctx: BlockContext) -> Design:
+        from .. import files
         from .registry import base_dir_of
 
         def text(name: str, default: str = "") -> str:
@@ -411,7 +412,7 @@ class StateSpaceDesignBlock(DesignBlock):
         if not path.is_absolute():
             path = base_dir_of(ctx) / path
         try:
-            filt = load_statespace(path)
+            filt = load_statespace(files.local(path))  # (a Dask worker elsewhere: the driver's copy)
             inputs = text("inputs").split()
             if inputs:
                 filt.inputs = inputs
