@@ -40,6 +40,8 @@ def test_gather_finds_the_files_that_records_and_plugins_name(tmp_path):
         _record("mine", team / "team.xml", plugin="designs.py:TrackingMonitor", isolation="inprocess"),
         _record("ss", team / "team.xml", file="filter.npz", plugin="hinf_global"),
         _record("gone", team / "team.xml", plugin="missing.py:Cls"),
+        _record("bus", team / "team.xml", signals=" ".join(f"sensor_{i:03d}.measured" for i in range(60)),
+                one=f"{'x' * 300}.measured", module="fes.blocks.math:Gain"),  # names, not files
     ]
     got = files.gather(db, [str(plugin), "fes.blocks.math"])
     assert sorted(got) == sorted(str(p.resolve()) for p in (team / "designs.py", team / "filter.npz", plugin))

@@ -43,22 +43,26 @@ def gather(db, plugins=()) -> dict[str, bytes]:
     file (``path`` or ``path:Attribute``; a relative path is taken from the folder of the record's file)."""
     from .fdd.registry import is_file_spec
 
-    found: list[Path] = [Path(p).resolve() for p in plugins if is_file_spec(p)]
+    found: list[Path] = [Path(p) for p in plugins if is_file_spec(p)]
     for record in db:
         home = _folder_of(record)
         for param in record.parameters.values():
-            if not param.is_text:
+            text = param.value.strip() if param.is_text else ""
+            if not text or any(c.isspace() for c in text):  # (a list of names, a sentence: not a path)
                 continue
-            text = param.value.strip()
             head, sep, _ = text.rpartition(":")
             for candidate in (text, head) if sep else (text,):
-                if candidate and (is_file_spec(candidate) or "." in candidate):
+                if candidate and (is_file_spec(candidate) or Path(candidate).suffix):
                     p = Path(candidate)
-                    found.append((p if p.is_absolute() else home / p).resolve())
+                    found.append(p if p.is_absolute() else home / p)
     out = {}
     for p in found:
-        if p.is_file():
-            out[str(p)] = p.read_bytes()
+        try:
+            if p.is_file():
+                p = p.resolve()
+                out[str(p)] = p.read_bytes()
+        except (OSError, ValueError):  # a text that only looks like a path (too long a name, a NUL)
+            continue
     return out
 
 
