@@ -1,6 +1,7 @@
 """Running campaigns: the same results on every executor, the results file, replay, design groups, resume."""
 
 import json
+import logging
 import os
 import tempfile
 
@@ -220,8 +221,9 @@ def test_two_campaigns_on_one_scheduler_keep_their_own_databases(serial, tmp_pat
 
 
 def test_a_lost_scheduler_stops_the_campaign_with_its_chunks_kept(serial, tmp_path):
-    """The scheduler gone after the first chunk: a ClusterError (exit 1 on the command line), no chunk recorded
-    as failed, and --resume on another cluster completes the campaign to the same results."""
+    """The scheduler gone after the first chunk: a ClusterError (exit 1 on the command line) and no log line of
+    Dask's client besides, no chunk recorded as failed, and --resume on another cluster completes the campaign
+    to the same results."""
     pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
     from distributed import LocalCluster
 
@@ -236,9 +238,22 @@ def test_a_lost_scheduler_stops_the_campaign_with_its_chunks_kept(serial, tmp_pa
             cluster.close()
             yield from results
 
+    class Kept(logging.Handler):  # what Dask's client would print of it (its logger writes to stderr)
+        def emit(self, record):
+            said.append(record.getMessage())
+
+    said, kept = [], Kept(logging.ERROR)
+    client_log = logging.getLogger("distributed.client")
+    level = client_log.level
+    client_log.addHandler(kept)
     out = tmp_path / "lost.h5"
-    with pytest.raises(ClusterError, match="the Dask cluster stopped serving the campaign"):
-        run("toy_mc", out, executor=Lost(scheduler=cluster.scheduler_address))
+    try:
+        with pytest.raises(ClusterError, match="the Dask cluster stopped serving the campaign"):
+            run("toy_mc", out, executor=Lost(scheduler=cluster.scheduler_address))
+    finally:
+        client_log.removeHandler(kept)
+    assert said == []  # the campaign's own message says it once
+    assert client_log.level == level  # and the client's logging is as it was
     shards = sorted(parts_dir(out).glob("chunk-*.h5"))
     assert len(shards) == 1 and not out.exists()
     summary = run("toy_mc", out, executor=SerialExecutor(), resume=True)

@@ -378,6 +378,7 @@ class DaskExecutor(Executor):
         self._client = None
         self._plugin = None
         self._warming: list = []  # the warm-up's futures, held until the campaign ends (a released one is dropped)
+        self._client_log_level: int | None = None  # the client logger's level before start() (restored by close)
 
     def start(self, payload: WorkerPayload) -> None:
         import logging
@@ -394,6 +395,11 @@ class DaskExecutor(Executor):
                                              dashboard_address=":0", silence_logs=logging.ERROR)
             self._client = Client(self._cluster)
         else:
+            # the client's own log line on a lost scheduler ("Failed to reconnect ...") would repeat what the
+            # campaign says of it (ClusterError): its errors are told by the campaign, until close()
+            client_log = logging.getLogger("distributed.client")
+            self._client_log_level = client_log.level
+            client_log.setLevel(logging.CRITICAL)
             try:
                 self._client = Client(self.scheduler, timeout=10)
             except (OSError, TimeoutError, ValueError) as exc:
@@ -495,6 +501,11 @@ class DaskExecutor(Executor):
         if self._cluster is not None:
             self._cluster.close()
         self._client = self._cluster = None
+        if self._client_log_level is not None:
+            import logging
+
+            logging.getLogger("distributed.client").setLevel(self._client_log_level)
+            self._client_log_level = None
 
 
 def make_executor(workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None,
