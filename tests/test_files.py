@@ -17,8 +17,11 @@ DESIGNS = Path(__file__).resolve().parent / "data" / "fdd" / "designs.py"
 
 
 @pytest.fixture(autouse=True)
-def no_copies():
-    """Each test starts and ends with no copies in this process."""
+def no_copies(tmp_path_factory, monkeypatch):
+    """Each test starts and ends with no copies in this process, and keeps them in a temporary folder of its
+    own."""
+    own = str(tmp_path_factory.mktemp("tmp"))
+    monkeypatch.setattr(files.tempfile, "gettempdir", lambda: own)
     files._COPIES.clear()
     yield
     files._COPIES.clear()
