@@ -114,7 +114,8 @@ def write_results(path, scenarios, designs, events=(), masking_time=0.0, run_sta
         dg.create_dataset("closed_loop", data=np.zeros(len(designs), bool))
         for k in ("alarm_names", "estimate_names", "cost", "settings"):
             dg.create_dataset(k, data=_strs(json.dumps(d[k]) for d in designs), dtype=STR)
-        dg.create_dataset("residual_names", data=_strs(json.dumps(["r"]) for d in designs), dtype=STR)
+        for k, default in (("residual_names", ["r"]), ("residual_units", [])):
+            dg.create_dataset(k, data=_strs(json.dumps(d.get(k, default)) for d in designs), dtype=STR)
         dg.create_dataset("evaluation", data=_strs(d["evaluation"] for d in designs), dtype=STR)
         dg.create_dataset("n_alarms", data=np.array([len(d["alarm_names"]) for d in designs], np.int32))
         dg.create_dataset("sample_time", data=np.array([d["sample_time"] for d in designs], float))

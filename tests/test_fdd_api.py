@@ -265,6 +265,25 @@ def test_declaration_problems_name_what_is_wrong():
 
     assert "written for design API 2.0, this FES has 1.0" in "\n".join(declaration_problems(Future()))
 
+    class Units(D.TrackingMonitor):
+        residual_units = ("deg", "deg/s")
+
+    class Unknown(D.TrackingMonitor):
+        residual_units = ("degrees",)
+
+    class Offset(D.TrackingMonitor):
+        residual_units = ("degC",)
+
+    class Text(D.TrackingMonitor):
+        residual_units = "deg"
+
+    assert declaration_problems(type("Shown", (D.TrackingMonitor,), {"residual_units": ("deg",)})()) == []
+    for cls, expected in ((Units, "2 residual_units for 1 residuals: give one per residual, or none"),
+                          (Unknown, "residual unit 'degrees' is not in the unit vocabulary"),
+                          (Offset, "residual unit 'degC' has an offset from SI"),
+                          (Text, "residual_units must be a tuple or list of unit symbols, got 'deg'")):
+        assert expected in "\n".join(declaration_problems(cls())), cls.__name__
+
     text = "\n".join(declaration_problems(Bad()))
     for expected in ("name must be", "version must be", "'not_a_signal' is not a valid name (record.port)",
                      "inputs declared twice: a.y", "alarm class 'jam.x.y'", "setting 'k' must be a Setting"):

@@ -102,6 +102,26 @@ def test_residual_figure_draws_thresholds_and_onsets(tmp_path):
     assert figs.residuals(a, "jam", "cus") is None     # no residual trace logged for it
 
 
+def test_residuals_and_thresholds_are_drawn_in_the_units_the_design_gives(tmp_path):
+    """A design computes in SI (rad) and names the unit to show each residual in (Design.residual_units)."""
+    t = np.arange(0, 5.01, 0.1)
+    r = np.zeros((1, len(t), 2))
+    r[0, :, 0] = 0.01  # rad
+    r[0, :, 1] = 3.0  # a pure number
+    sc = scenario("s", 1, duration=5.0, traces={"mon.residuals": r}, time=t)
+    shown = design("mon", settings={"threshold": [0.02, 5.0]}, evaluation="threshold")
+    shown.update(residual_names=["angle", "count"], residual_units=["deg", "1"])
+    fig = figs.residuals(assess(write_results(tmp_path / "u.h5", [sc], [shown])), "s", "mon")
+    top, bottom = fig.axes[0], fig.axes[1]
+    assert top.get_ylabel() == "angle [deg]" and bottom.get_ylabel() == "count"
+    nominal = [line for line in top.get_lines() if line.get_label() == "nominal run"][0]
+    assert nominal.get_ydata()[0] == pytest.approx(np.degrees(0.01))
+    levels = sorted(line.get_ydata()[0] for line in top.get_lines() if line.get_linestyle() == "--")
+    assert levels == pytest.approx([-np.degrees(0.02), np.degrees(0.02)])
+    levels = sorted(line.get_ydata()[0] for line in bottom.get_lines() if line.get_linestyle() == "--")
+    assert levels == [-5.0, 5.0]
+
+
 def test_cusum_threshold_is_not_drawn_on_the_residual(tmp_path):
     t = np.arange(0, 5.01, 0.1)
     sc = scenario("s", 1, duration=5.0, traces={"cus.residuals": np.zeros((1, len(t), 1))}, time=t)

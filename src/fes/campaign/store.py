@@ -495,6 +495,7 @@ def _write_designs(out: h5py.File, designs: list[dict]) -> None:
         "closed_loop": np.array([bool(d["closed_loop"]) for d in designs], dtype=bool),
         "alarm_names": _str_array(json.dumps(d["alarm_names"]) for d in designs),
         "residual_names": _str_array(json.dumps(d["residual_names"]) for d in designs),
+        "residual_units": _str_array(json.dumps(d.get("residual_units", [])) for d in designs),
         "estimate_names": _str_array(json.dumps(d.get("estimate_names", [])) for d in designs),
         "n_alarms": np.array([len(d["alarm_names"]) for d in designs], dtype=np.int32),
         "sample_time": np.array([np.nan if d["sample_time"] is None else d["sample_time"] for d in designs], float),

@@ -53,6 +53,7 @@ def design_info(block) -> dict:
         "closed_loop": bool(getattr(block, "closed_loop", False)),
         "alarm_names": [str(a) for a in getattr(block, "alarm_names", ())],
         "residual_names": [str(r) for r in getattr(block, "residual_names", ())],
+        "residual_units": [str(u) for u in getattr(block, "residual_units", ())],
         "estimate_names": [str(e) for e in getattr(block, "estimate_names", ())],
         "sample_time": None if block.sample_time is None else float(block.sample_time),
         "type": block.type_name,

@@ -191,6 +191,10 @@ class Design:
     #: bus signals read, ``record.port``, in the column order of ``u``
     inputs: Sequence[str] = ()
     residuals: Sequence[str] = ()
+    #: the unit each residual is shown in (symbols of the unit vocabulary: ``"deg"``, ``"deg/s"``, ``"m"``), one
+    #: per residual, or none (shown as computed). A design computes in SI (radians, metres, seconds); the
+    #: report draws each residual and its threshold converted to its unit
+    residual_units: Sequence[str] = ()
     #: one alarm per entry: ``"fault.target"``, ``"fault"``, ``"any"`` or :class:`AlarmClass`
     alarms: Sequence[str | AlarmClass] = ("any",)
     #: fault estimates (names), if the design outputs any
@@ -235,7 +239,7 @@ class Design:
             "name": self.name, "version": str(self.version), "authors": list(self.authors),
             "description": self.description, "api_version": self.api_version,
             "sample_time": _number(self.sample_time), "inputs": list(self.inputs), "residuals": list(self.residuals),
-            "alarms": [AlarmClass.parse(a).name for a in self.alarms], "estimates": list(self.estimates),
+            "residual_units": list(self.residual_units), "alarms": [AlarmClass.parse(a).name for a in self.alarms], "estimates": list(self.estimates),
             "settings": {k: {"default": None if s.default is None else np.asarray(s.default).tolist(),
                              "unit": s.unit, "description": s.description, "shape": list(s.shape)}
                          for k, s in self.settings.items()},
@@ -322,6 +326,18 @@ def declaration_problems(design: Design) -> list[str]:
     names("inputs", design.inputs, _SIGNAL, True)
     names("residuals", design.residuals, _NAME, True)
     names("estimates", design.estimates, _NAME, False)
+    units = design.residual_units
+    if isinstance(units, str) or not isinstance(units, Sequence):
+        out.append(f"{who}: residual_units must be a tuple or list of unit symbols, got {units!r}")
+    elif units:
+        n = len(design.residuals) if isinstance(design.residuals, Sequence) else -1
+        if len(units) != n:
+            out.append(f"{who}: {len(units)} residual_units for {n} residuals: give one per residual, or none")
+        for u in units:
+            if u not in UNITS:
+                out.append(f"{who}: residual unit {u!r} is not in the unit vocabulary (docs/fesdb-format.md)")
+            elif UNITS[u].offset:
+                out.append(f"{who}: residual unit {u!r} has an offset from SI (a residual is a difference)")
     alarms = design.alarms
     if isinstance(alarms, str) or not isinstance(alarms, Sequence) or not alarms:
         out.append(f"{who}: alarms must be a non-empty tuple of alarm classes ('jam.act_ail_li', 'any')")
@@ -521,6 +537,7 @@ class DesignBlock(Block):
         self.design_name = design.name
         self.design_version = str(design.version)
         self.residual_names = list(design.residuals)
+        self.residual_units = list(design.residual_units)
         self.alarm_classes = design.alarm_classes
         self.alarm_names = [a.name for a in self.alarm_classes]
         self.estimate_names = list(design.estimates)

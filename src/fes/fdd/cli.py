@@ -91,8 +91,11 @@ def _show(args) -> int:
         print(f"  {info['description']}")
     print(f"  sample time {info['sample_time']:g} s, design API {info['api_version']}, "
           f"{'closed loop' if info['closed_loop'] else 'passive'}, {info['n_states']} states")
-    for key in ("inputs", "residuals", "alarms", "estimates"):
-        print(f"  {key}: {', '.join(info[key]) or '(none)'}")
+    shown = info.get("residual_units") or ()
+    residuals = [f"{r} [{u}]" for r, u in zip(info["residuals"], shown)] if shown else info["residuals"]
+    for key, values in (("inputs", info["inputs"]), ("residuals", residuals), ("alarms", info["alarms"]),
+                        ("estimates", info["estimates"])):
+        print(f"  {key}: {', '.join(values) or '(none)'}")
     for k, s in info["settings"].items():
         default = "required" if s["default"] is None else f"default {s['default']} {s['unit']}"
         print(f"  setting {k}: {default}" + (f" - {s['description']}" if s["description"] else ""))

@@ -170,6 +170,7 @@ class IsolatedDesign(Design):
         self.sample_time = info.get("sample_time")
         self.inputs = tuple(info.get("inputs", ()))
         self.residuals = tuple(info.get("residuals", ()))
+        self.residual_units = tuple(info.get("residual_units", ()))
         self.alarms = tuple(info.get("alarms", ()))
         self.estimates = tuple(info.get("estimates", ()))
         self.settings = {k: Setting(v["default"], v["unit"], v.get("description", ""), tuple(v.get("shape", ())))

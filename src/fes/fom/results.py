@@ -160,6 +160,7 @@ class CampaignResults:
             "type": str(d.get("type", "")), "closed_loop": bool(d.get("closed_loop", False)),
             "alarm_names": [str(a) for a in _json(d.get("alarm_names"), [])],
             "residual_names": [str(a) for a in _json(d.get("residual_names"), [])],
+            "residual_units": [str(a) for a in _json(d.get("residual_units"), [])],  # (older files have none)
             "estimate_names": None if "estimate_names" not in d else [str(a) for a in _json(d["estimate_names"], [])],
             "sample_time": float(d.get("sample_time", np.nan)),
             "cost": _json(d.get("cost"), {}),

@@ -15,6 +15,7 @@ from matplotlib import __version__ as mpl_version
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
+from ..db import units
 from ..db.units import SI_UNIT
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS, MET, NA, NOT_MET
@@ -127,6 +128,14 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     settings = info.get("settings") or {}
     thr = settings.get("threshold") if info.get("evaluation") != "cusum" else None
     thr = None if thr is None else np.broadcast_to(np.asarray(thr, dtype=float).reshape(-1), (y.shape[2],))
+    # each residual in the unit its design shows it in (Design.residual_units; computed in SI), where it says
+    shown = list(info.get("residual_units") or ())
+    if len(shown) == y.shape[2] and all(u in units.UNITS for u in shown):
+        scale = np.array([units.unit(u).scale for u in shown])
+        y = y / scale
+        thr = None if thr is None else thr / scale
+    else:
+        shown = [sc.trace_units.get(signal, "")] * y.shape[2]
     t = sc.time
     fig = _figure(8, 1.2 + 1.9 * k)
     axes = fig.subplots(k, 1, sharex=True, squeeze=False)[:, 0]
@@ -152,7 +161,7 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
                 ax.axvspan(fin.min(), fin.max(), color="#56B4E9", alpha=0.15, lw=0, label="fault onsets")
             ax.axvline(fin[0] if not nominal.any() or not np.isfinite(t_f[nominal][0]) else t_f[nominal][0],
                        color="#0072B2", lw=1.0, label="onset (nominal)")
-        unit = sc.trace_units.get(signal, "")
+        unit = shown[c]
         label = names[c] if c < len(names) else f"r{c + 1}"
         ax.set_ylabel(f"{label} [{unit}]" if unit not in ("", "1", "any") else label)
         ax.grid(alpha=0.3)

@@ -355,6 +355,7 @@ class HinfGlobal(GlobalFilter):
     authors = ("FES reference designs",)
     description = "global H-infinity model-matching filter of the left inboard aileron (seed paper)"
     residuals = ("f_ail_li",)
+    residual_units = ("deg",)  # (the fault estimate, computed in rad)
     evaluation = "adaptive"  # the threshold setting is the still-air base; activity raises it
     settings = {
         "threshold": Setting([0.3], "deg", "alarm threshold on |f| in still air with the commands at trim"),

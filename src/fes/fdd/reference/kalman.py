@@ -126,6 +126,7 @@ class KalmanCusum(GlobalFilter):
     authors = ("FES reference designs",)
     description = "Kalman filter with a fault state (left inboard aileron) and CUSUM on its estimate"
     residuals = ("f_ail_li", "cusum")
+    residual_units = ("deg", "1")  # (the estimate computed in rad; the statistic is a pure number)
     evaluation = "cusum"  # its threshold bounds the cumulative sum of the normalised estimate, not a residual
     n_states = len(STATES) + GlobalFilter.PREFILTER_STATES
     settings = {

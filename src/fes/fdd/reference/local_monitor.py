@@ -55,6 +55,7 @@ class LocalMonitor(Design):
     sample_time = 0.01
     inputs = COMMANDS + tuple(f"{a}.rod_sensed" for a in ACTUATORS)
     residuals = tuple(f"{a}_tracking" for a in ACTUATORS)
+    residual_units = ("deg",) * len(ACTUATORS)  # (computed in rad)
     evaluation = "adaptive"  # the threshold setting is the still-air base; activity raises it
     alarms = tuple(f"fault.{a}" for a in ACTUATORS)
     n_states = 2 * _K  # the modelled rod and the activity envelope per servo (plus each delay line's samples)
