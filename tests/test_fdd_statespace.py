@@ -175,6 +175,16 @@ def test_record_problems_are_reported_at_assembly(tmp_path):
     integ = write("npz", tmp_path / "integ", control.ss([[0.0]], [[1.0, 0.0]], [[1.0]], [[0.0, 0.0]]))
     with pytest.raises(AssemblyError, match="I - A is singular"):
         simulate(tmp_path, integ, sample_time="0.02")
+    with pytest.raises(AssemblyError, match="1 residual_units for 2 residuals: give one per residual, or none"):
+        simulate(tmp_path, path, sample_time="0.02", residual_units="deg")
+
+
+def test_a_filter_record_names_the_units_its_residuals_are_shown_in(tmp_path):
+    path = write("npz", tmp_path / "filter", control.ss(A, B, C, D))
+    blk, _ = simulate(tmp_path, path, duration=0.1, sample_time="0.02", residual_units="deg deg/s")
+    assert blk.residual_units == ["deg", "deg/s"]
+    blk, _ = simulate(tmp_path, path, duration=0.1, sample_time="0.02")
+    assert blk.residual_units == []  # none given: the report shows the residuals as computed
 
 
 def test_filter_checks_its_own_dimensions():
@@ -222,3 +232,21 @@ def test_cusum_and_adaptive_evaluation_of_a_filter(tmp_path, evaluation):
             expected = np.abs(r[:, j]) > h + 0.2 * level
         assert expected.any() and not expected.all()
         np.testing.assert_array_equal(alarms[:, j], expected)
+
+
+def test_a_worker_without_the_filter_file_reads_the_driver_s_copy(tmp_path, monkeypatch):
+    """A Dask worker elsewhere: the record names the driver's file, which this machine does not have."""
+    from fes import files
+
+    path = write("npz", tmp_path / "filter", control.ss(A, B, C, D))
+    own = tmp_path / "tmp"
+    own.mkdir()
+    monkeypatch.setattr(files.tempfile, "gettempdir", lambda: str(own))
+    monkeypatch.setattr(files, "_COPIES", {})
+    sent = {str(path.resolve()): path.read_bytes()}
+    path.unlink()
+    with pytest.raises(AssemblyError, match="no such state-space file"):
+        simulate(tmp_path, path, duration=0.1, sample_time="0.02")
+    files.install(sent)
+    blk, _ = simulate(tmp_path, path, duration=0.1, sample_time="0.02")
+    np.testing.assert_allclose(blk.design.filter.C, C)

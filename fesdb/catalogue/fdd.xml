@@ -66,6 +66,10 @@
         <description>Names of the filter outputs, separated by spaces; empty: the file's, or r1 ..
           rN.</description>
       </parameter>
+      <parameter name="residual_units" kind="text" default="">
+        <description>The unit each residual is shown in (deg, deg/s, m, 1, ...), separated by spaces, one per
+          residual; empty: shown as computed (SI).</description>
+      </parameter>
       <parameter name="alarm_classes" kind="text" default="any">
         <description>One alarm class (raised when any residual fires) or one per residual: fault.target
           (jam.act_ail_li), fault, or any; separated by spaces.</description>

@@ -380,7 +380,7 @@ class StateSpaceDesignBlock(DesignBlock):
     """A state-space design record (type ``fdd.statespace``): a filter file and its residual evaluation.
 
     Record parameters: ``file`` (``.npz`` or ``.mat``, relative to the record's database file), ``inputs``
-    (bus signals, unless the file names them), ``residual_names``, ``alarm_classes`` (one class or one per
+    (bus signals, unless the file names them), ``residual_names``, ``residual_units``, ``alarm_classes`` (one class or one per
     residual), ``sample_time`` (s; 0: the file's), ``discretisation`` (``zoh``, ``foh``, ``tustin``, for a
     continuous filter), ``initial`` (``steady`` or ``zero``), ``evaluation`` (``threshold``, ``adaptive``,
     ``cusum``), ``activity`` (for ``adaptive``), ``version``, ``authors``; every other parameter is a setting
@@ -390,7 +390,7 @@ class StateSpaceDesignBlock(DesignBlock):
 
     type_name: ClassVar[str] = "fdd.statespace"
     FIXED_PARAMETERS: ClassVar[tuple[str, ...]] = (
-        "file", "inputs", "residual_names", "alarm_classes", "sample_time", "discretisation", "initial",
+        "file", "inputs", "residual_names", "residual_units", "alarm_classes", "sample_time", "discretisation", "initial",
         "evaluation", "activity", "version", "authors",
     )
 
@@ -412,7 +412,7 @@ class StateSpaceDesignBlock(DesignBlock):
         if not path.is_absolute():
             path = base_dir_of(ctx) / path
         try:
-            filt = load_statespace(files.local(path))  # (a Dask worker elsewhere: the driver's copy)
+            filt = load_statespace(files.local(path.resolve()))  # (a Dask worker elsewhere: the driver's copy)
             inputs = text("inputs").split()
             if inputs:
                 filt.inputs = inputs
@@ -433,6 +433,7 @@ class StateSpaceDesignBlock(DesignBlock):
                 evaluation=text("evaluation", "threshold") or "threshold", activity=text("activity"),
                 initial=text("initial", "steady") or "steady",
             )
+            design.residual_units = tuple(text("residual_units").split())  # (checked with the declarations)
             design.source_files = (path,)  # the filter's numbers are the file's (DesignBlock.sources)
             return design
         except UsageError as exc:
