@@ -239,7 +239,8 @@ class Design:
             "name": self.name, "version": str(self.version), "authors": list(self.authors),
             "description": self.description, "api_version": self.api_version,
             "sample_time": _number(self.sample_time), "inputs": list(self.inputs), "residuals": list(self.residuals),
-            "residual_units": list(self.residual_units), "alarms": [AlarmClass.parse(a).name for a in self.alarms], "estimates": list(self.estimates),
+            "residual_units": list(self.residual_units), "alarms": [AlarmClass.parse(a).name for a in self.alarms],
+            "estimates": list(self.estimates),
             "settings": {k: {"default": None if s.default is None else np.asarray(s.default).tolist(),
                              "unit": s.unit, "description": s.description, "shape": list(s.shape)}
                          for k, s in self.settings.items()},

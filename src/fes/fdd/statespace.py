@@ -379,19 +379,19 @@ class StateSpaceDesign(Design):
 class StateSpaceDesignBlock(DesignBlock):
     """A state-space design record (type ``fdd.statespace``): a filter file and its residual evaluation.
 
-    Record parameters: ``file`` (``.npz`` or ``.mat``, relative to the record's database file), ``inputs``
-    (bus signals, unless the file names them), ``residual_names``, ``residual_units``, ``alarm_classes`` (one class or one per
-    residual), ``sample_time`` (s; 0: the file's), ``discretisation`` (``zoh``, ``foh``, ``tustin``, for a
-    continuous filter), ``initial`` (``steady`` or ``zero``), ``evaluation`` (``threshold``, ``adaptive``,
-    ``cusum``), ``activity`` (for ``adaptive``), ``version``, ``authors``; every other parameter is a setting
-    of :class:`StateSpaceDesign` (``threshold``, ``confirmation_time``, ``latch``, ``gain``, ``time_constant``,
-    ``drift``).
+    Record parameters: ``file`` (``.npz`` or ``.mat``, relative to the record's database file), ``inputs`` (bus
+    signals, unless the file names them), ``residual_names``, ``residual_units`` (shown in the report),
+    ``alarm_classes`` (one class or one per residual), ``sample_time`` (s; 0: the file's), ``discretisation``
+    (``zoh``, ``foh``, ``tustin``, for a continuous filter), ``initial`` (``steady`` or ``zero``), ``evaluation``
+    (``threshold``, ``adaptive``, ``cusum``), ``activity`` (for ``adaptive``), ``version``, ``authors``; every other
+    parameter is a setting of :class:`StateSpaceDesign` (``threshold``, ``confirmation_time``, ``latch``, ``gain``,
+    ``time_constant``, ``drift``).
     """
 
     type_name: ClassVar[str] = "fdd.statespace"
     FIXED_PARAMETERS: ClassVar[tuple[str, ...]] = (
-        "file", "inputs", "residual_names", "residual_units", "alarm_classes", "sample_time", "discretisation", "initial",
-        "evaluation", "activity", "version", "authors",
+        "file", "inputs", "residual_names", "residual_units", "alarm_classes", "sample_time", "discretisation",
+        "initial", "evaluation", "activity", "version", "authors",
     )
 
     @classmethod
