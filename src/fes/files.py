@@ -41,11 +41,11 @@ def gather(db, plugins=()) -> dict[str, bytes]:
     """The contents of the files a campaign's workers read, by absolute path: the plugin files among
     ``plugins`` and, for every record of the database ``db``, each text parameter that names an existing
     file (``path`` or ``path:Attribute``; a relative path is taken from the folder of the record's file)."""
-    from .fdd.registry import is_file_spec
+    from .fdd.registry import base_dir_of, is_file_spec, spec_path
 
-    found: list[Path] = [Path(p) for p in plugins if is_file_spec(p)]
+    named: list[tuple[str, Path | None]] = [(p, None) for p in plugins if is_file_spec(p)]
     for record in db:
-        home = _folder_of(record)
+        home = base_dir_of(record)
         for param in record.parameters.values():
             text = param.value.strip() if param.is_text else ""
             if not text or any(c.isspace() for c in text):  # (a list of names, a sentence: not a path)
@@ -53,13 +53,12 @@ def gather(db, plugins=()) -> dict[str, bytes]:
             head, sep, _ = text.rpartition(":")
             for candidate in (text, head) if sep else (text,):
                 if candidate and (is_file_spec(candidate) or Path(candidate).suffix):
-                    p = Path(candidate)
-                    found.append(p if p.is_absolute() else home / p)
+                    named.append((candidate, home))
     out = {}
-    for p in found:
+    for name, home in named:
         try:
+            p = spec_path(name, home)
             if p.is_file():
-                p = p.resolve()
                 out[str(p)] = p.read_bytes()
         except (OSError, ValueError):  # a text that only looks like a path (too long a name, a NUL)
             continue
@@ -95,7 +94,3 @@ def install(contents: dict[str, bytes]) -> dict[str, Path]:
 def _digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
-
-def _folder_of(record) -> Path:
-    f = getattr(getattr(record, "location", None), "file", "") or ""
-    return Path(f).resolve().parent if f and not f.startswith("<") else Path.cwd()
