@@ -15,8 +15,7 @@ from matplotlib import __version__ as mpl_version
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from ..db import units
-from ..db.units import SI_UNIT
+from ..db.units import SI_UNIT, UNITS
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS, MET, NA, NOT_MET
 
@@ -130,8 +129,8 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     thr = None if thr is None else np.broadcast_to(np.asarray(thr, dtype=float).reshape(-1), (y.shape[2],))
     # each residual in the unit its design shows it in (Design.residual_units; computed in SI), where it says
     shown = list(info.get("residual_units") or ())
-    if len(shown) == y.shape[2] and all(u in units.UNITS for u in shown):
-        scale = np.array([units.unit(u).scale for u in shown])
+    if len(shown) == y.shape[2] and all(u in UNITS for u in shown):
+        scale = np.array([UNITS[u].scale for u in shown])
         y = y / scale
         thr = None if thr is None else thr / scale
     else:
