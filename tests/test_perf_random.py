@@ -40,6 +40,24 @@ def test_normals_are_numpys_including_wedges_and_tail(mode):
     np.testing.assert_array_equal(rs.uniform((5,)), np.stack([g.random(5) for g in gens]))
 
 
+def test_seeded_states_are_numpys_seeding():
+    """The generators' states seeded for all runs at once (fes.kernels.random.seeded_states) are those numpy's
+    ``PCG64(SeedSequence(seed, spawn_key=(run, stream)))`` gives: seeds of one to four 32-bit words and more
+    (the pool padded or overflowed), run indices of one and two words, in any order."""
+    from fes.kernels import random as kr
+
+    runs = np.array([0, 1, 7, 2**32 - 1, 2**32, 3, 2**40 + 5, 2**63 - 1])
+    for seed in (0, 1, 20261224, 2**32 + 5, 2**100 + 3, 2**150 + 1):
+        for stream in (0, 7, stream_id("sen_p.noise"), 2**33 + 1):
+            want = [kr.state_words(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(int(r), stream))))
+                    for r in runs]  # fmt: skip
+            np.testing.assert_array_equal(kr.seeded_states(seed, runs, stream), np.stack(want),
+                                          err_msg=f"seed {seed}, stream {stream}")  # fmt: skip
+    assert kr.seeded_states(3, np.arange(0), 5).shape == (0, 4)
+    with pytest.raises(ValueError, match="non-negative"):
+        kr.seeded_states(3, np.array([2, -1]), 5)
+
+
 def test_paths_agree_and_hand_over(mode):
     """Both paths give the same numbers in every shape; ``generators`` hands the compiled states to numpy."""
     runs = np.array([3, 17, 2**40])

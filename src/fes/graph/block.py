@@ -109,7 +109,6 @@ class RunStreams:
     def __init__(self, seed: int, run_indices: np.ndarray, name: str):
         sid = stream_id(name)
         self.name = name
-        seqs = [np.random.SeedSequence(seed, spawn_key=(int(i), sid)) for i in run_indices]
         self._generators = None
         self._states = None
         from .. import kernels
@@ -117,11 +116,10 @@ class RunStreams:
         if kernels.enabled():
             from ..kernels import random as kr
 
-            if kr.check():
-                self._states = np.zeros((len(seqs), 4), dtype=np.uint64)
-                for row, sq in zip(self._states, seqs):
-                    row[:] = kr.state_words(np.random.PCG64(sq))
+            if kr.check():  # the generators' states seeded for all runs at once, numpy's bits
+                self._states = kr.seeded_states(seed, run_indices, sid)
         if self._states is None:
+            seqs = (np.random.SeedSequence(seed, spawn_key=(int(i), sid)) for i in run_indices)
             self._generators = [np.random.Generator(np.random.PCG64(sq)) for sq in seqs]
 
     @property

@@ -150,6 +150,75 @@ def normals_rows(states, rows, out):
                 out[j, m, r] = _normal(st, r)
 
 
+# numpy's SeedSequence (``bit_generator.pyx``, after O'Neill's ``seed_seq_fe``): a pool of four 32-bit words
+# hashed from the entropy, then hashed out into the generator's seed
+_M32 = np.uint64(0xFFFFFFFF)
+_SHIFT = np.uint64(16)
+_INIT_A, _MULT_A = np.uint64(0x43B0D7E5), np.uint64(0x931E8875)
+_INIT_B, _MULT_B = np.uint64(0x8B51F9DD), np.uint64(0x58F38DED)
+_MIX_L, _MIX_R = np.uint64(0xCA01F9DD), np.uint64(0x4973F715)
+_POOL = 4
+
+
+@jit(inline=True)
+def _hashmix(value, hc):
+    """SeedSequence's ``hashmix``: the hashed word and the next hash constant (32-bit words in uint64)."""
+    value ^= hc
+    hc = (hc * _MULT_A) & _M32
+    value = (value * hc) & _M32
+    return value ^ (value >> _SHIFT), hc
+
+
+@jit(inline=True)
+def _mix(x, y):
+    """SeedSequence's ``mix`` of two 32-bit words (the difference taken modulo 2^32)."""
+    v = (_MIX_L * x - _MIX_R * y) & _M32
+    return v ^ (v >> _SHIFT)
+
+
+@jit
+def _seeded(entropy, out):
+    """PCG64's state words ``out`` (runs, 4) seeded by ``SeedSequence``s of the entropy words ``entropy``
+    (runs, n) uint32, as ``PCG64(SeedSequence(...))`` seeds them: the pool mixed from the entropy,
+    ``generate_state(4, uint64)``, then ``pcg64_set_seed``'s two steps."""
+    runs, n = entropy.shape
+    pool = np.empty(_POOL, dtype=np.uint64)
+    words = np.empty(2 * _POOL, dtype=np.uint64)
+    for r in range(runs):
+        hc = _INIT_A
+        for i in range(_POOL):
+            v = np.uint64(entropy[r, i]) if i < n else np.uint64(0)
+            pool[i], hc = _hashmix(v, hc)
+        for src in range(_POOL):
+            for dst in range(_POOL):
+                if src != dst:
+                    h, hc = _hashmix(pool[src], hc)
+                    pool[dst] = _mix(pool[dst], h)
+        for src in range(_POOL, n):
+            for dst in range(_POOL):
+                h, hc = _hashmix(np.uint64(entropy[r, src]), hc)
+                pool[dst] = _mix(pool[dst], h)
+        hb = _INIT_B
+        for i in range(2 * _POOL):
+            v = pool[i % _POOL] ^ hb
+            hb = (hb * _MULT_B) & _M32
+            v = (v * hb) & _M32
+            words[i] = v ^ (v >> _SHIFT)
+        # generate_state's uint64 words are its 32-bit ones in little-endian pairs: seed, then increment
+        s_hi, s_lo = words[0] | (words[1] << np.uint64(32)), words[2] | (words[3] << np.uint64(32))
+        c_hi, c_lo = words[4] | (words[5] << np.uint64(32)), words[6] | (words[7] << np.uint64(32))
+        inc_hi = (c_hi << np.uint64(1)) | (c_lo >> np.uint64(63))
+        inc_lo = (c_lo << np.uint64(1)) | np.uint64(1)
+        hi, lo = _lcg128(np.uint64(0), np.uint64(0), inc_hi, inc_lo)
+        lo2 = lo + s_lo
+        hi = hi + s_hi + np.uint64(1 if lo2 < lo else 0)
+        hi, lo = _lcg128(hi, lo2, inc_hi, inc_lo)
+        out[r, 0] = hi
+        out[r, 1] = lo
+        out[r, 2] = inc_hi
+        out[r, 3] = inc_lo
+
+
 _MASK64 = (1 << 64) - 1
 
 
@@ -158,6 +227,46 @@ def state_words(bit_generator: np.random.PCG64) -> np.ndarray:
     st = bit_generator.state["state"]
     s, c = int(st["state"]), int(st["inc"])
     return np.array([s >> 64, s & _MASK64, c >> 64, c & _MASK64], dtype=np.uint64)
+
+
+def _words32(n: int) -> list[int]:
+    """A non-negative integer's 32-bit words, least significant first, one at least (SeedSequence's entropy)."""
+    n = int(n)
+    if n < 0:
+        raise ValueError(f"expected a non-negative integer, got {n}")
+    words = [n & 0xFFFFFFFF]
+    while n > 0xFFFFFFFF:
+        n >>= 32
+        words.append(n & 0xFFFFFFFF)
+    return words
+
+
+def seeded_states(seed: int, runs, stream: int) -> np.ndarray:
+    """The state words (runs, 4) of ``PCG64(SeedSequence(seed, spawn_key=(run, stream)))`` for each run of
+    ``runs`` (non-negative integers under 2^64), computed for all runs in one loop: numpy's own objects take
+    some 18 us a run."""
+    runs = np.asarray(runs).ravel()
+    if runs.size and (runs.dtype.kind not in "iu" or runs.min() < 0):
+        raise ValueError(f"run indices must be non-negative integers, got {runs!r}")
+    runs = runs.astype(np.uint64)
+    head = _words32(seed)
+    head += [0] * (_POOL - len(head))  # SeedSequence pads the entropy to the pool where a spawn key follows
+    tail = _words32(stream)
+    out = np.empty((runs.size, 4), dtype=np.uint64)
+    high = runs >> np.uint64(32)
+    for length in (1, 2):  # a run index's words: one under 2^32, else two
+        rows = np.flatnonzero((high > 0) == (length == 2))
+        if rows.size:
+            entropy = np.empty((rows.size, len(head) + length + len(tail)), dtype=np.uint32)
+            entropy[:, : len(head)] = head
+            entropy[:, len(head)] = runs[rows] & _M32
+            if length == 2:
+                entropy[:, len(head) + 1] = high[rows]
+            entropy[:, len(head) + length :] = tail
+            got = np.empty((rows.size, 4), dtype=np.uint64)
+            _seeded(entropy, got)
+            out[rows] = got
+    return out
 
 
 def bit_generator_at(words: np.ndarray) -> np.random.PCG64:
