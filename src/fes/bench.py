@@ -620,8 +620,9 @@ def run(runs=(1024,), duration=60.0, workers=None, hand_duration=10.0, memory_ru
         say("pseudo-linear assessment's closed loop against python-control ...")
         pl = pseudolinear()
         report["measurements"].append({"measurement": "pseudolinear", "fes": pl["fes"], "peer": pl["python_control"],
-                                       "ratio": pl["speedup"], "targets": {"min": 100.0, "met": pl["speedup"] >= 100},
-                                       "details": pl})  # fmt: skip
+                                       "ratio": pl["speedup"], "details": pl,
+                                       "note": "not like for like (the whole closed loop against the plants "
+                                               "alone), so no target: the 100x is the plant grid's"})  # fmt: skip
     if "memory" not in skip and memory_runs:
         say("peak memory ...")
         report["measurements"].append({"measurement": "memory", "points": memory(memory_runs)})
@@ -681,7 +682,7 @@ def _main(args) -> int:
                   f"forced_response (agree to {m['details']['max_difference_relative_to_peak']:.1e})")
         elif kind == "pseudolinear":
             print(f"pseudolinear {m['details']['plants']:5d} plants: {m['ratio']:,.0f}x python-control "
-                  f"forced_response")
+                  f"forced_response on the plants alone (the closed loop against them)")
         elif kind == "memory":
             for p in m["points"]:
                 print(f"memory       {p['n_runs']:5d} runs: {p['peak_rss_mb']:8.0f} MB peak")
