@@ -15,7 +15,10 @@ overlaps them): about 4 ns a normal, 2 ns a uniform.
   its tables (:mod:`.ziggurat_tables`, from ``tools/ziggurat_tables.py``): one 64-bit draw per normal in
   99 % of cases, the wedges and the tail as numpy does them. The sign is applied as a product by +-1 (exact,
   signed zeros included) rather than a branch the processor would mispredict half the time, and the
-  integers (under 2^53) are converted to double as int64, one instruction.
+  integers (under 2^53) are converted to double as int64, one instruction;
+- the seeding, :func:`seeded_states`: numpy's ``SeedSequence`` (its entropy pool, ``hashmix`` and ``mix``, and
+  ``generate_state``) and PCG64's ``set_seed`` for all runs of a stream in one loop, the states numpy's objects
+  give (0.15 against some 14 us a run at 2,048 runs: a campaign seeds every chunk's streams anew).
 
 The helpers take the state array and a row index, never a row view: a view per draw would cost a reference
 count update (a call) per number.
@@ -282,12 +285,13 @@ _CHECKED: bool | None = None
 
 
 def check() -> bool:
-    """Whether the compiled draws equal numpy's on a few streams (thousands of numbers each, so every layer,
-    and some wedges, are visited); computed once per process."""
+    """Whether the compiled seeding and draws equal numpy's on a few streams (thousands of numbers each, so
+    every layer, and some wedges, are visited); computed once per process."""
     global _CHECKED
     if _CHECKED is None:
         seqs = [np.random.SeedSequence(20261215, spawn_key=(i, 7)) for i in range(4)]
         states = np.stack([state_words(np.random.PCG64(s)) for s in seqs])
+        seeded = np.array_equal(seeded_states(20261215, np.arange(4), 7), states)
         got = np.empty((4096, 4, 1))
         normals(states, got)
         want = np.stack([np.random.Generator(np.random.PCG64(s)).standard_normal(4096) for s in seqs], axis=1)
@@ -297,5 +301,5 @@ def check() -> bool:
         for g in gens:
             g.standard_normal(4096)
         want_u = np.stack([g.random(64) for g in gens], axis=1)
-        _CHECKED = bool(np.array_equal(got[:, :, 0], want) and np.array_equal(u[:, :, 0], want_u))
+        _CHECKED = bool(seeded and np.array_equal(got[:, :, 0], want) and np.array_equal(u[:, :, 0], want_u))
     return _CHECKED
