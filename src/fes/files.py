@@ -71,13 +71,13 @@ def install(contents: dict[str, bytes]) -> dict[str, Path]:
     digest, and have :func:`local` give it. Returns the copies made or found (path -> copy)."""
     made = {}
     for path, data in contents.items():
-        digest = hashlib.sha256(data).hexdigest()
+        sha = hashlib.sha256(data).hexdigest()
         mine = Path(path)
-        if mine.is_file() and _digest(mine) == digest:
+        if mine.is_file() and digest(mine) == sha:
             _COPIES.pop(path, None)
             continue
-        copy = Path(tempfile.gettempdir()) / "fes-files" / digest[:16] / mine.name
-        if not (copy.is_file() and _digest(copy) == digest):
+        copy = Path(tempfile.gettempdir()) / "fes-files" / sha[:16] / mine.name
+        if not (copy.is_file() and digest(copy) == sha):
             part = copy.with_name(f".{copy.name}.{os.getpid()}")  # written aside, then renamed: whole or absent
             try:
                 copy.parent.mkdir(parents=True, exist_ok=True)
@@ -91,6 +91,7 @@ def install(contents: dict[str, bytes]) -> dict[str, Path]:
     return made
 
 
-def _digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+def digest(path: str | os.PathLike) -> str:
+    """The SHA-256 of a file's bytes (hexadecimal): what tells two versions of a file apart."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 

@@ -153,6 +153,7 @@ def _source_hashes(block) -> list[str]:
     """SHA-256 of each file a design block's results depend on besides its record (its ``sources()``: the
     team's module, a filter file), or of its class's module for a design block of another kind."""
     from ..fdd.api import source_file
+    from ..files import digest
 
     if hasattr(block, "sources"):
         files = block.sources()
@@ -162,7 +163,7 @@ def _source_hashes(block) -> list[str]:
     out = []
     for f in files:
         try:
-            out.append(hashlib.sha256(Path(f).read_bytes()).hexdigest())
+            out.append(digest(f))
         except OSError:  # a file gone since it was loaded: its name stands in
             out.append(str(f))
     return out

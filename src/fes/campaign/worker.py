@@ -512,8 +512,7 @@ def import_plugins(plugins: Sequence[str]) -> None:
             if not source.is_file():
                 raise FesError(f"plugin {item!r}: no such file")
             name = "fes_plugin_" + hashlib.sha1(path.encode()).hexdigest()[:12]  # the driver's name everywhere
-            with open(source, "rb") as f:
-                digest = hashlib.sha256(f.read()).hexdigest()
+            digest = files.digest(source)
             if name in sys.modules:
                 if _PLUGIN_DIGESTS.get(name, digest) != digest:  # its blocks are registered: no second import
                     raise FesError(f"plugin {item!r} has changed since this process imported it; restart it "
