@@ -1,6 +1,5 @@
 """The driver's plugin, design and filter files reach workers on other machines with the campaign."""
 
-import hashlib
 import pickle
 import shutil
 import sys
@@ -51,29 +50,92 @@ def test_gather_finds_the_files_that_records_and_plugins_name(tmp_path):
     assert got[str((team / "designs.py").resolve())] == DESIGNS.read_bytes()
 
 
-def test_a_missing_or_different_file_is_read_from_the_driver_s_copy(tmp_path):
-    driver = tmp_path / "driver"
+def test_a_folder_with_a_missing_or_different_file_is_read_from_the_driver_s_copies(tmp_path):
+    kept, driver = tmp_path / "kept", tmp_path / "driver"
+    kept.mkdir()
     driver.mkdir()
+    own = kept / "own.py"
     same, changed, missing = (driver / n for n in ("same.py", "changed.py", "missing.py"))
-    for p in (same, changed, missing):
+    for p in (own, same, changed, missing):
         p.write_text(f"NAME = {p.stem!r}\n")
-    sent = files.gather([], [str(same), str(changed), str(missing)])
+    sent = files.gather([], [str(own), str(same), str(changed), str(missing)])
     changed.write_text("NAME = 'the worker s own version'\n")
     missing.unlink()
 
     made = files.install(sent)
 
-    assert set(made) == {str(changed), str(missing)}  # the same bytes at the same path: the worker's own file
-    assert files.local(same) == same
-    for p in (changed, missing):
+    assert files.local(own) == own  # a folder all of whose files hold the driver's bytes: the worker's own
+    # the other folder whole, side by side: a module imported from a copy finds its siblings as the driver has them
+    assert set(made) == {str(same), str(changed), str(missing)}
+    assert len({copy.parent for copy in made.values()}) == 1
+    for p in (same, changed, missing):
         copy = files.local(p)
-        assert copy != p and copy.read_text() == f"NAME = {p.stem!r}\n"
-        assert copy.parent.name == hashlib.sha256(copy.read_bytes()).hexdigest()[:16]
+        assert copy != p and copy.name == p.name and copy.read_text() == f"NAME = {p.stem!r}\n"
     assert files.install(sent) == made  # installed again (another campaign): the copies are found, not rewritten
     assert files.copies() == {k: str(v) for k, v in made.items()}
+    # a later campaign from a driver whose folder the worker has as it is: the worker's own files again
+    assert files.install(files.gather([], [str(same), str(changed)])) == {}
+    assert files.local(same) == same and files.local(changed) == changed
 
 
-def test_a_dask_worker_without_the_plugin_and_design_files_flies_the_driver_s(tmp_path):
+def test_a_python_file_travels_with_the_modules_beside_it(tmp_path):
+    team = tmp_path / "team"
+    (team / "pkg").mkdir(parents=True)
+    for name in ("design.py", "helpers.py", "tuning.py", "pkg/__init__.py"):
+        (team / name).write_text("X = 1\n")
+    (team / "notes.txt").write_text("not Python")
+    (team / "gains.npz").write_bytes(b"data")
+    crowd = tmp_path / "home"
+    crowd.mkdir()
+    for i in range(files.SIBLINGS_MAX + 1):
+        (crowd / f"script{i}.py").write_text("")
+
+    got = files.gather([_record("d", team / "team.xml", plugin="design.py:Cls", file="gains.npz")],
+                       [str(crowd / "script0.py")])
+
+    assert sorted(got) == sorted(str(p.resolve()) for p in (team / "design.py", team / "helpers.py",
+                                                             team / "tuning.py", team / "gains.npz",
+                                                             crowd / "script0.py"))
+
+
+def _helper_design(folder: Path, gain: float) -> Path:
+    """A design file that imports a module beside it by name, and that module."""
+    folder.mkdir(exist_ok=True)
+    (folder / "team_helpers_x7.py").write_text(f"GAIN = {gain!r}\n")
+    design = folder / "team_design_x7.py"
+    design.write_text(DESIGNS.read_text() + "\n\nfrom team_helpers_x7 import GAIN\n\n\n"
+                      "class Scaled(TrackingMonitor):\n    name = 'scaled'\n    gain = GAIN\n")
+    return design
+
+
+@pytest.fixture
+def fresh_imports():
+    """sys.path and the helper module as they were before the test."""
+    path = list(sys.path)
+    yield
+    sys.path[:] = path
+    sys.modules.pop("team_helpers_x7", None)
+
+
+def test_a_design_file_imports_the_modules_beside_it(tmp_path, fresh_imports):
+    from fes.fdd import Bus, DesignBlock
+    from fes.fdd.api import source_file
+    from fes.fdd.registry import load_design_class
+    from fes.graph.block import BlockContext, Params
+
+    design = _helper_design(tmp_path / "team", 2.5)
+    assert str(design.parent) not in sys.path
+
+    cls = load_design_class(f"{design}:Scaled")
+
+    assert cls.gain == 2.5
+    block = DesignBlock(Params(), BlockContext("d", 2, 0.01), cls(), bus=Bus.from_signals("b", ["cmd.y", "act.y"]))
+    # the helper decides what the design computes: a campaign's fingerprint hashes it with the design's file
+    assert block.sources() == [source_file(DesignBlock), Path(sys.modules[cls.__module__].__file__),
+                               design.parent / "team_helpers_x7.py"]
+
+
+def test_a_dask_worker_without_the_plugin_and_design_files_flies_the_driver_s(tmp_path, fresh_imports):
     """The worker side of the Dask plugin, run in this process: the files it would not find are the copies."""
     pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
     from fes.campaign._dask import STATE, CampaignPayload
@@ -82,12 +144,10 @@ def test_a_dask_worker_without_the_plugin_and_design_files_flies_the_driver_s(tm
     from campaign_support import toy_db
 
     driver = tmp_path / "driver"
-    driver.mkdir()
+    design = _helper_design(driver, 4.0)  # (it imports a module beside it)
     plugin = driver / "team_blocks.py"
     plugin.write_text("LOADED_FROM = __file__\n")
-    design = driver / "team_design.py"
-    shutil.copy(DESIGNS, design)
-    db = [_record("team", driver / "team.xml", plugin="team_design.py:TrackingMonitor")]
+    db = [_record("team", driver / "team.xml", plugin="team_design_x7.py:Scaled")]
     payload = WorkerPayload(toy_db(), (str(plugin),), files=files.gather(db, [str(plugin)]))
     shutil.rmtree(driver)  # what the worker's machine does not have
 
@@ -95,9 +155,10 @@ def test_a_dask_worker_without_the_plugin_and_design_files_flies_the_driver_s(tm
     try:
         module = next(m for m in sys.modules.values() if getattr(m, "LOADED_FROM", None))
         assert Path(module.LOADED_FROM) == files.local(str(plugin.resolve()))
-        cls = load_design_class(f"{design}:TrackingMonitor")
-        assert cls.__name__ == "TrackingMonitor"
+        cls = load_design_class(f"{design}:Scaled")
+        assert cls.__name__ == "Scaled" and cls.gain == 4.0
         assert Path(sys.modules[cls.__module__].__file__) == files.local(design.resolve())
+        assert Path(sys.modules["team_helpers_x7"].__file__).parent == files.local(design.resolve()).parent
     finally:
         STATE.pop("fes-campaign-files", None)
 

@@ -7,19 +7,29 @@ contents of those files with the campaign (:func:`gather`), and a worker keeps a
 file is missing or differs (:func:`install`). Whoever reads one of these files asks :func:`local` where it
 is in this process; a module imported from a copy keeps the name it has on the driver (derived from the
 driver's path), so that classes pickle by the same name everywhere.
+
+A Python file travels with the other Python modules of its folder (:func:`siblings`), which it may import by
+name: a worker copies such a folder whole, the modules side by side, and the importer puts the folder of the
+file (or of its copy) on ``sys.path`` (:func:`search_beside`), as Python does for a script's folder.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import sys
 import tempfile
+from collections import defaultdict
 from pathlib import Path
 
 from .errors import FesError
 
 #: the driver's path -> this process's copy of that file (only the files this process holds a copy of)
 _COPIES: dict[str, Path] = {}
+
+#: a folder of more Python files than this is no team's package but a collection (a home folder): a file of
+#: it travels alone
+SIBLINGS_MAX = 100
 
 
 def local(path: str | os.PathLike) -> Path:
@@ -40,7 +50,8 @@ def use(mapping: dict[str, str]) -> None:
 def gather(db, plugins=()) -> dict[str, bytes]:
     """The contents of the files a campaign's workers read, by absolute path: the plugin files among
     ``plugins`` and, for every record of the database ``db``, each text parameter that names an existing
-    file (``path`` or ``path:Attribute``; a relative path is taken from the folder of the record's file)."""
+    file (``path`` or ``path:Attribute``; a relative path is taken from the folder of the record's file);
+    with each Python file, its :func:`siblings`."""
     from .fdd.registry import base_dir_of, is_file_spec, spec_path
 
     named: list[tuple[str, Path | None]] = [(p, None) for p in plugins if is_file_spec(p)]
@@ -59,36 +70,77 @@ def gather(db, plugins=()) -> dict[str, bytes]:
         try:
             p = spec_path(name, home)
             if p.is_file():
-                out[str(p)] = p.read_bytes()
+                for f in (p, *siblings(p)):
+                    out[str(f)] = f.read_bytes()
         except (OSError, ValueError):  # a text that only looks like a path (too long a name, a NUL)
             continue
     return out
 
 
+def siblings(path: str | os.PathLike) -> list[Path]:
+    """The other Python modules (``*.py``) of the folder of the Python file ``path``, which it may import by
+    name; none for a file of another kind, or in a folder of more than :data:`SIBLINGS_MAX` of them.
+    Subfolders (packages) are not included."""
+    p = Path(path)
+    if p.suffix != ".py":
+        return []
+    found = sorted(f for f in p.parent.glob("*.py") if f.is_file() and f.name != p.name)
+    return found if len(found) < SIBLINGS_MAX else []  # (itself and the others)
+
+
+def search_beside(source: str | os.PathLike) -> None:
+    """Put the folder of the Python file ``source`` (a design or plugin file, or a worker's copy of it) at the
+    front of ``sys.path``, once: the modules beside it import by name, as they do beside a script."""
+    folder = str(Path(source).resolve().parent)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
+
+
+def imported_beside(path: str | os.PathLike) -> list[Path]:
+    """The files of the modules this process imported from the folder of the Python file ``path`` through
+    :func:`search_beside` (the sibling modules a design file imports by name), sorted."""
+    p = Path(path).resolve()
+    folder = str(p.parent)
+    found = {getattr(m, "__file__", None) for m in list(sys.modules.values())}
+    return sorted(Path(f) for f in found if f and os.path.dirname(f) == folder and Path(f) != p)
+
+
 def install(contents: dict[str, bytes]) -> dict[str, Path]:
-    """Keep a copy of each file of ``contents`` (by the driver's absolute paths) where this machine's file at
-    that path is missing or holds other bytes, in a folder of the temporary directory named by the file's
-    digest, and have :func:`local` give it. Returns the copies made or found (path -> copy)."""
+    """Keep copies of the files of ``contents`` (by the driver's absolute paths), folder by folder: where this
+    machine's file at one of a folder's paths is missing or holds other bytes, all of that folder's files
+    are copied side by side into a folder of the temporary directory named by their names and digests, and
+    :func:`local` gives the copies (so that a module imported from a copy finds its siblings as the driver
+    has them). Returns the copies made or found (path -> copy)."""
     made = {}
+    folders: dict[str, dict[str, bytes]] = defaultdict(dict)
     for path, data in contents.items():
-        sha = hashlib.sha256(data).hexdigest()
-        mine = Path(path)
-        if mine.is_file() and digest(mine) == sha:
-            _COPIES.pop(path, None)
+        folders[os.path.dirname(path)][path] = data
+    for group in folders.values():
+        shas = {path: hashlib.sha256(data).hexdigest() for path, data in group.items()}
+        if all(Path(path).is_file() and digest(path) == sha for path, sha in shas.items()):
+            for path in group:
+                _COPIES.pop(path, None)
             continue
-        copy = Path(tempfile.gettempdir()) / "fes-files" / sha[:16] / mine.name
-        if not (copy.is_file() and digest(copy) == sha):
-            part = copy.with_name(f".{copy.name}.{os.getpid()}")  # written aside, then renamed: whole or absent
-            try:
-                copy.parent.mkdir(parents=True, exist_ok=True)
-                part.write_bytes(data)
-                os.replace(part, copy)
-            except OSError as exc:
-                raise FesError(f"cannot keep a copy of the driver's {path} in {copy.parent}: "
-                               f"{exc.strerror or exc}") from None
-        _COPIES[path] = copy
-        made[path] = copy
+        key = hashlib.sha256("".join(f"{os.path.basename(p)}\0{shas[p]}\n" for p in sorted(group)).encode())
+        home = Path(tempfile.gettempdir()) / "fes-files" / key.hexdigest()[:16]
+        for path, data in group.items():
+            made[path] = _keep(path, data, shas[path], home / os.path.basename(path))
     return made
+
+
+def _keep(path: str, data: bytes, sha: str, copy: Path) -> Path:
+    """``copy``, holding ``data`` (the driver's file ``path``, of digest ``sha``) and given by :func:`local`."""
+    if not (copy.is_file() and digest(copy) == sha):
+        part = copy.with_name(f".{copy.name}.{os.getpid()}")  # written aside, then renamed: whole or absent
+        try:
+            copy.parent.mkdir(parents=True, exist_ok=True)
+            part.write_bytes(data)
+            os.replace(part, copy)
+        except OSError as exc:
+            raise FesError(f"cannot keep a copy of the driver's {path} in {copy.parent}: "
+                           f"{exc.strerror or exc}") from None
+    _COPIES[path] = copy
+    return copy
 
 
 def digest(path: str | os.PathLike) -> str:

@@ -496,6 +496,7 @@ def import_plugins(plugins: Sequence[str]) -> None:
     """Import modules (``package.module``) or files (``path/to/blocks.py``) that register blocks or designs.
 
     Importing a file twice gives the same module (named after its resolved path), so its blocks register once.
+    The modules beside a file import by name (:func:`fes.files.search_beside`).
     """
     import hashlib
     import importlib
@@ -519,6 +520,7 @@ def import_plugins(plugins: Sequence[str]) -> None:
                                    "(a Dask worker keeps the modules it imported)")
                 continue
             _PLUGIN_DIGESTS[name] = digest
+            files.search_beside(source)  # its sibling modules import by name
             spec = importlib.util.spec_from_file_location(name, source)
             module = importlib.util.module_from_spec(spec)
             sys.modules[name] = module

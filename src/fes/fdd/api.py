@@ -696,10 +696,17 @@ class DesignBlock(Block):
 
     def sources(self) -> list[Path]:
         """The files whose contents decide what this design computes, besides its record: the modules of its
-        block and design classes (a team's ``.py`` file, or FES's own for a reference design) and what the
-        design names in ``source_files`` (a state-space filter's ``.npz`` or ``.mat``). A campaign's
-        fingerprint hashes them, so that results are not reused once one of them has changed."""
+        block and design classes (a team's ``.py`` file, or FES's own for a reference design), the modules a
+        team's design file imported from its folder, and what the design names in ``source_files`` (a
+        state-space filter's ``.npz`` or ``.mat``). A campaign's fingerprint hashes them, so that results are
+        not reused once one of them has changed."""
+        from ..files import imported_beside
+        from .registry import FILE_MODULE_PREFIX
+
         files = [f for f in map(source_file, (type(self), type(self.design))) if f is not None]
+        cls = type(self.design)
+        if cls.__module__.startswith(FILE_MODULE_PREFIX) and (own := source_file(cls)) is not None:
+            files.extend(imported_beside(own))
         files.extend(Path(f) for f in getattr(self.design, "source_files", ()))
         return list(dict.fromkeys(files))
 

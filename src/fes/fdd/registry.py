@@ -114,6 +114,10 @@ def available_designs() -> list[DesignEntry]:
     return sorted(out, key=lambda e: (e.name, e.origin != "built-in"))
 
 
+#: the start of the module name of a design file imported by :func:`load_design_class`
+FILE_MODULE_PREFIX = "fes_design_"
+
+
 def load_design_class(spec: str, base_dir: str | Path | None = None) -> type[Design]:
     """The design class named by ``spec`` (``NAME``, ``module:Class`` or ``path/file.py:Class``).
 
@@ -199,11 +203,15 @@ def _from_file(path: str, attr: str, base_dir) -> type[Design]:
 @lru_cache(maxsize=64)
 def _import_file(path: str, source: str, mtime_ns: int):
     """Import the design file ``path`` (read from ``source``, its copy or itself) once per content version, as
-    a module of its own named after ``path`` (so classes pickle by name)."""
-    name = "fes_design_" + hashlib.sha1(path.encode()).hexdigest()[:12]
+    a module of its own named after ``path`` (so classes pickle by name); the modules beside it import by
+    name (:func:`fes.files.search_beside`)."""
+    from .. import files
+
+    name = FILE_MODULE_PREFIX + hashlib.sha1(path.encode()).hexdigest()[:12]
     spec = importlib.util.spec_from_file_location(name, source)
     if spec is None or spec.loader is None:
         raise UsageError(f"{path}: cannot be imported as Python")
+    files.search_beside(source)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     try:
