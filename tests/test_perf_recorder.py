@@ -59,8 +59,9 @@ def test_recorder_stores_each_sample_as_float32(mode, kernel_mode, n_log, block,
 
 def test_the_staged_block_grows_only_while_it_stays_small():
     per_sample = 70 * 512 * 4  # (bytes) the bench's 54 signals, 70 values a run, at 512 runs
-    assert _Recorder._block_samples(per_sample) == 48
-    assert _Recorder._block_samples(4 * per_sample) == 16  # 2,048 runs
+    assert _Recorder._block_samples(per_sample) == 64
+    assert _Recorder._block_samples(4 * per_sample) == 48  # 2,048 runs
+    assert _Recorder._block_samples(16 * per_sample) == 16  # 8,192 runs: a block of 37 MB at 16 samples
     assert _Recorder._block_samples(64) == 64
 
 

@@ -660,9 +660,10 @@ class _Recorder:
     BLOCK = 16
     #: up to 4 times as many where the staged block stays within STAGE_BYTES: on 4 KiB pages the copy costs a
     #: TLB miss per run and signal, whatever the block (512 runs, 54 signals: 37-41 us a step with 16 samples,
-    #: 23-27 with 48, the staging no slower; 2,048 runs keep 16)
+    #: 23-27 with 48, the staging no slower; 2,048 runs in each of two processes at once, the record and the
+    #: copy 201-206 us a step with 16 samples, 8 MiB staged, and 176-178 with 64, 28 MiB)
     MAX_BLOCK = 64
-    STAGE_BYTES = 8 << 20
+    STAGE_BYTES = 32 << 20
     _LINE = 16  # float32 per 64-byte cache line
 
     def __init__(self, shapes: Mapping[str, tuple[int, ...]], n_runs: int, n_log: int):
