@@ -29,7 +29,8 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     inputs, 25 outputs, one per run) under an aileron doublet, every output logged, against a loop of
     python-control's ``c2d`` (zero-order hold) and ``forced_response`` over the same plants and held input
     (timed on a subset, scaled per plant), in seven rounds of both back to back, the ratio the median of the
-    rounds'; the outputs agree to RK4's error. Nothing reads the plants during the run, so the engine advances
+    rounds'; the outputs agree to RK4's error. FES's time is the whole ``run`` call, the 113 MB of logs'
+    allocation and first touch included (``loop_wall_s``: the engine's loop alone). Nothing reads the plants during the run, so the engine advances
     them many steps a call (:meth:`fes.graph.linear.LinearSubsystem.steps`).
 ``pseudolinear``
     The pseudo-linear assessment as the shipped campaign ``pseudolinear`` runs it: every plant of the
@@ -319,8 +320,7 @@ def pseudolinear(n_plants: int | None = None, duration: float | None = None, con
     engine = Engine(asm.graph)
     log = [name for name in _log_names(asm)]
     engine.run(0.05, log=log)  # kernels loaded: setup, not simulation
-    res = engine.run(duration, log=log, decimation=asm.scenario.decimation)
-    t_eng = res.wall_time
+    res, t_eng = _timed_run(engine, duration, log=log, decimation=asm.scenario.decimation)
     steps = res.n_steps
     ns, ni = plant.A.shape[1], plant.B.shape[2]
     t = np.arange(steps + 1) * h
@@ -334,13 +334,23 @@ def pseudolinear(n_plants: int | None = None, duration: float | None = None, con
     ctl_per = t_ctl / (len(rows) * steps)
     return {"plants": n, "states": ns, "inputs": ni, "outputs": plant.C.shape[1], "duration_s": duration,
             "base_step_s": h, "scenario": PSEUDOLINEAR_SCENARIO, "design": PSEUDOLINEAR_DESIGN,
-            "fes": {"wall_s": t_eng, "per_plant_step_s": eng_per, "all_finite": bool(np.isfinite(res.final_state).all()),
+            "fes": {"wall_s": t_eng, "loop_wall_s": res.wall_time, "per_plant_step_s": eng_per,
+                    "all_finite": bool(np.isfinite(res.final_state).all()),
                     "model": "plant, 8 nonlinear servo loops, 25 sensors, control laws, pilot, fault, FDD design"},
             "python_control": {"plants_timed": int(len(rows)), "wall_s": t_ctl, "per_plant_step_s": ctl_per,
                                "model": "the plant alone, under an aileron doublet"},
             "speedup": ctl_per / eng_per,
             "note": "FES simulates the whole closed loop of the assessment; python-control only the linear "
                     "plants, which is all it can take"}  # fmt: skip
+
+
+def _timed_run(engine, duration: float, **kwargs):
+    """``engine.run(duration, **kwargs)`` and the wall time of the whole call (s): the run's set-up and its logs'
+    allocation and first touch included, as a python-control peer's time includes its own arrays (the
+    result's ``wall_time`` is the loop's alone)."""
+    t0 = time.perf_counter()
+    res = engine.run(duration, **kwargs)
+    return res, time.perf_counter() - t0
 
 
 def _grid_inputs(t: np.ndarray, n_inputs: int) -> np.ndarray:
@@ -388,10 +398,12 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
     engine = Engine(g)
     engine.run(0.05, log=["plant.y"])  # kernels loaded: setup, not simulation
     rows = np.arange(min(n, control_plants))
-    walls, ctl_walls = [], []
+    walls, loops, ctl_walls = [], [], []
     for _ in range(repeats):  # in turn, so that other load on the machine falls on both alike
-        res = engine.run(duration, log=["plant.y"])
-        walls.append(res.wall_time)
+        res = None  # the last round's logs released before this run allocates its own
+        res, wall = _timed_run(engine, duration, log=["plant.y"])
+        walls.append(wall)
+        loops.append(res.wall_time)
         t = np.arange(res.n_steps + 1) * h
         u = _grid_inputs(t, ni)
         t0 = time.perf_counter()  # the input held over each step, as python-control simulates a sampled system
@@ -406,7 +418,8 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
     scale = np.abs(y_ctl).max(axis=1, keepdims=True) + 1e-12
     eng_per, ctl_per = t_eng / (n * steps), t_ctl / (len(rows) * steps)
     return {"plants": n, "duration_s": duration, "base_step_s": h, "repeats": repeats,
-            "fes": {"wall_s": t_eng, "per_plant_step_s": eng_per, "integrator": "RK4, inputs held"},
+            "fes": {"wall_s": t_eng, "loop_wall_s": float(np.median(loops)), "per_plant_step_s": eng_per,
+                    "integrator": "RK4, inputs held"},
             "python_control": {"plants_timed": int(len(rows)), "wall_s": t_ctl, "per_plant_step_s": ctl_per,
                                "integrator": "c2d (zero-order hold, exact) and forced_response"},
             "speedup": float(np.median(round_ratios)), "round_ratios": round_ratios,
