@@ -4,6 +4,7 @@ either kernel path, whatever the signals' shapes, dtypes and layouts."""
 from __future__ import annotations
 
 import mmap
+import os
 
 import numpy as np
 import pytest
@@ -112,3 +113,62 @@ def test_logs_of_some_megabytes_are_written_without_page_faults():
     before = faults()
     lazy[...] = 1.0
     assert faults() - before > pages // 2  # (what the count tells apart)
+
+
+@pytest.fixture
+def spare(monkeypatch):
+    """A pool of kept log mappings of the test's own."""
+    from fes.graph import engine
+
+    pool = engine._SpareLogs()
+    monkeypatch.setattr(engine, "_SPARE", pool)
+    return pool
+
+
+def _big_logs(n_runs=512):
+    """Logs of 24.6 MB (512 runs, 3,001 samples, four values a sample), as a recorder that has written nothing."""
+    return _Recorder({"a.x": (), "b.y": (3,)}, n_runs, 3001).finish()
+
+
+@pytest.mark.skipif(not hasattr(mmap, "MAP_POPULATE"), reason="Linux's MAP_POPULATE")
+def test_a_later_run_writes_its_logs_into_an_earlier_run_s_mapping_once_nothing_holds_it(spare, monkeypatch):
+    def mapping(logs):
+        return logs["a.x"].base.base.obj  # the log, a view of the array on the mapping, a buffer of it
+
+    first = _big_logs()
+    a = mapping(first)
+    del first
+    again = _big_logs()
+    assert mapping(again) is a  # the same pages, not populated again
+
+    row = again["b.y"][7]  # a view of the logs, kept after the logs themselves
+    del again
+    other = _big_logs()
+    b = mapping(other)
+    assert b is not a
+    del other, row
+    assert mapping(_big_logs()) is b  # both free: the latest
+
+    assert mapping(_big_logs(200)) not in (a, b)  # less than half of a kept mapping: a mapping of its own
+    monkeypatch.setattr(os, "getpid", lambda: -1)  # a forked process: the parent's pages would be copied on write
+    assert mapping(_big_logs()) not in (a, b)
+
+
+@pytest.mark.skipif(not hasattr(mmap, "MAP_POPULATE"), reason="Linux's MAP_POPULATE")
+def test_logs_in_a_reused_mapping_hold_what_the_run_recorded(spare):
+    """Every sample of every log is written in the run, so a mapping's earlier contents never show."""
+    n, n_log = 512, 3001
+    stale = _big_logs()
+    for log in stale.values():
+        log[...] = np.nan
+    pages = stale["a.x"].base.base.obj
+    del stale, log
+    rec = _Recorder({"a.x": (), "b.y": (3,)}, n, n_log)
+    runs = np.arange(n, dtype=float)
+    for j in range(n_log):
+        rec.record({("a", "x"): runs + j, ("b", "y"): np.repeat((runs - j)[:, None], 3, axis=1)})
+    logs = rec.finish()
+    assert logs["a.x"].base.base.obj is pages
+    np.testing.assert_array_equal(logs["a.x"], (runs[:, None] + np.arange(n_log)).astype(np.float32))
+    np.testing.assert_array_equal(logs["b.y"], np.repeat((runs[:, None] - np.arange(n_log))[..., None], 3, axis=2)
+                                  .astype(np.float32))

@@ -37,7 +37,10 @@ from __future__ import annotations
 
 import math
 import operator
+import os
+import threading
 import time as _time
+import weakref
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
@@ -606,13 +609,19 @@ def _log_arrays(shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
     call (:func:`_populated`). The 430 MB of 512 runs logged for 60 s took 0.20 s that way here, against
     0.31 s in 105,000 faults on 4 KiB pages, and 0.07 to 0.64 s in a new process on the huge pages that
     numpy asks for (the kernel compacts memory to find them); the 1.7 GB of 2,048 runs about 1.0 s, against
-    0.9 to 3.1 s on huge pages. Where there is no such mapping (not Linux), it is one array on a 2 MiB
-    boundary, so that the kernel can back the whole of it with huge pages. (The buffer lives as long as any
-    of its logs.)
+    0.9 to 3.1 s on huge pages. A later run of the process takes such a mapping again once the earlier run's
+    logs are gone (:class:`_SpareLogs`, up to 128 MB): the plant grid's 113 MB took 35 to 55 ms to populate
+    each run. Where there is no such mapping (not Linux), it is one array on a 2 MiB boundary, so that the
+    kernel can back the whole of it with huge pages. (The buffer lives as long as any of its logs.)
     """
     sizes = [-(-int(np.prod(shape, dtype=int)) // 16) * 16 for shape in shapes.values()]  # whole 64-byte lines
     big = 4 * sum(sizes) >= 2 * _HUGE_PAGE
-    raw = _populated(sum(sizes)) if big else None
+    raw = None
+    if big:
+        raw = _SPARE.take(sum(sizes))
+        if raw is None:
+            raw = _populated(sum(sizes))
+            _SPARE.keep(raw)
     align = 64  # (bytes) a cache line; a mapping starts on a page
     if raw is None:
         align = _HUGE_PAGE if big else 64
@@ -623,6 +632,48 @@ def _log_arrays(shapes: Mapping[str, tuple[int, ...]]) -> dict[str, np.ndarray]:
         out[name] = raw[start:start + int(np.prod(shape, dtype=int))].reshape(shape)
         start += size
     return out
+
+
+class _SpareLogs:
+    """The mappings of the latest runs' logs (:func:`_populated`), for a later run of this process to write its
+    logs into once nothing holds them any more (its results let go): the kernel's population of a new
+    mapping, some 0.4 ms a megabyte here (4 KiB pages faulted, zeroed and mapped), is paid once, not in every
+    run (a campaign's chunks, the rounds of a sweep). Mappings of up to :attr:`MAX_BYTES` are kept, the latest
+    :attr:`COUNT`; a run takes one of its size to twice its size.
+
+    A mapping is free once the array made on it is gone (a weak reference tells): every view of the logs, and
+    every array or buffer made from one, holds that array, so nothing can still read the memory."""
+
+    MAX_BYTES = 128 << 20
+    COUNT = 2
+
+    def __init__(self):
+        self._kept: list[tuple[object, weakref.ref | None]] = []  # (the mapping, its array)
+        self._pid = os.getpid()
+        self._lock = threading.Lock()
+
+    def take(self, size: int) -> np.ndarray | None:
+        """A float32 array (size,) on a kept mapping of ``size`` to ``2 size`` that nothing holds; else None."""
+        with self._lock:
+            if self._pid != os.getpid():  # a forked process: the parent's pages, copied on the first write
+                self._kept, self._pid = [], os.getpid()
+            for i, (pages, ref) in enumerate(self._kept):
+                if (ref is None or ref() is None) and size <= len(pages) // 4 <= 2 * size:
+                    raw = np.frombuffer(pages, dtype=np.float32)
+                    self._kept[i] = (pages, weakref.ref(raw))
+                    return raw[:size]
+        return None
+
+    def keep(self, raw: np.ndarray | None) -> None:
+        """Keep the mapping of ``raw`` (a new array of :func:`_populated`) for later runs, dropping the oldest
+        beyond :attr:`COUNT` (unmapped once its array is gone)."""
+        if raw is None or raw.nbytes > self.MAX_BYTES:
+            return
+        with self._lock:
+            self._kept = [(raw.base.obj, weakref.ref(raw)), *self._kept][: self.COUNT]
+
+
+_SPARE = _SpareLogs()
 
 
 def _populated(size: int) -> np.ndarray | None:
