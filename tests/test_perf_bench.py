@@ -113,3 +113,5 @@ def test_plant_grid_agrees_with_python_control():
     assert len(grid["round_ratios"]) == 3 and grid["speedup"] == sorted(grid["round_ratios"])[1]
     one = bench.plant_grid(n_plants=3, duration=8.0, control_plants=2, repeats=1)
     assert one["speedup"] == pytest.approx(one["python_control"]["per_plant_step_s"] / one["fes"]["per_plant_step_s"])
+    # FES's time is the whole run call (its set-up and its logs' allocation too), the loop's alone beside it
+    assert one["fes"]["wall_s"] > one["fes"]["loop_wall_s"] > 0

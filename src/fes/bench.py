@@ -425,7 +425,9 @@ def plant_grid(n_plants: int | None = None, duration: float = 12.0, control_plan
             "speedup": float(np.median(round_ratios)), "round_ratios": round_ratios,
             "max_difference_relative_to_peak": float(np.max(np.abs(y_eng - y_ctl) / scale)),
             "note": "the same plants and held input in both: the outputs differ by RK4's error and the "
-                    "log's float32"}  # fmt: skip
+                    "log's float32; FES's time is the whole run call, its logs' allocation included: the first "
+                    "round's run maps their 113 MB anew, the later ones reuse that mapping as repeated runs of a "
+                    "process do (round_ratios[0] is the first's)"}  # fmt: skip
 
 
 # -- the machine's arithmetic ------------------------------------------------------------------------------------
@@ -692,7 +694,8 @@ def _main(args) -> int:
                   f"(engine {m['ratio']:.2f}x; agree to {m['agreement']['max_relative_difference']:.1e})")
         elif kind == "plant_grid":
             print(f"plant grid   {m['details']['plants']:5d} plants: {m['ratio']:,.0f}x python-control c2d + "
-                  f"forced_response (agree to {m['details']['max_difference_relative_to_peak']:.1e})")
+                  f"forced_response, the first round {m['round_ratios'][0]:,.0f}x (agree to "
+                  f"{m['details']['max_difference_relative_to_peak']:.1e})")
         elif kind == "pseudolinear":
             print(f"pseudolinear {m['details']['plants']:5d} plants: {m['ratio']:,.0f}x python-control "
                   f"forced_response on the plants alone (the closed loop against them)")
