@@ -30,8 +30,9 @@ Measurements (each one JSON object with FES's figures, the peer's and the ratio)
     python-control's ``c2d`` (zero-order hold) and ``forced_response`` over the same plants and held input
     (timed on a subset, scaled per plant), in seven rounds of both back to back, the ratio the median of the
     rounds'; the outputs agree to RK4's error. FES's time is the whole ``run`` call, the 113 MB of logs'
-    allocation and first touch included (``loop_wall_s``: the engine's loop alone). Nothing reads the plants during the run, so the engine advances
-    them many steps a call (:meth:`fes.graph.linear.LinearSubsystem.steps`).
+    allocation and first touch included (``loop_wall_s``: the engine's loop alone). Nothing reads the plants
+    during the run, so the engine advances them many steps a call
+    (:meth:`fes.graph.linear.LinearSubsystem.steps`).
 ``pseudolinear``
     The pseudo-linear assessment as the shipped campaign ``pseudolinear`` runs it: every plant of the
     flight-envelope grid (940 trimmed and linearised RCAM points, one per run) behind the nonlinear servo

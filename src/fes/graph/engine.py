@@ -648,7 +648,7 @@ class _SpareLogs:
     COUNT = 2
 
     def __init__(self):
-        self._kept: list[tuple[object, weakref.ref | None]] = []  # (the mapping, its array)
+        self._kept: list[tuple[object, weakref.ref]] = []  # (the mapping, the array on it)
         self._pid = os.getpid()
         self._lock = threading.Lock()
 
@@ -658,7 +658,7 @@ class _SpareLogs:
             if self._pid != os.getpid():  # a forked process: the parent's pages, copied on the first write
                 self._kept, self._pid = [], os.getpid()
             for i, (pages, ref) in enumerate(self._kept):
-                if (ref is None or ref() is None) and size <= len(pages) // 4 <= 2 * size:
+                if ref() is None and size <= len(pages) // 4 <= 2 * size:
                     raw = np.frombuffer(pages, dtype=np.float32)
                     self._kept[i] = (pages, weakref.ref(raw))
                     return raw[:size]
