@@ -161,9 +161,8 @@ def _closed_loop_worker(kind, runs, duration, seed, log, sensor_time, barrier, q
             if barrier is not None:
                 barrier.wait()
             before = _system_time()
-            start = time.perf_counter()  # the whole call: the logs' allocation and first touch included
-            res = engine.run(duration, log=names, decimation=asm.scenario.decimation)
-            wall, state = time.perf_counter() - start, res.final_state
+            res, wall = _timed_run(engine, duration, log=names, decimation=asm.scenario.decimation)
+            state = res.final_state
         else:
             loop = HandLoop(asm)
             setup = time.perf_counter() - t0
@@ -347,8 +346,8 @@ def pseudolinear(n_plants: int | None = None, duration: float | None = None, con
 
 def _timed_run(engine, duration: float, **kwargs):
     """``engine.run(duration, **kwargs)`` and the wall time of the whole call (s): the run's set-up and its logs'
-    allocation and first touch included, as a python-control peer's time includes its own arrays (the
-    result's ``wall_time`` is the loop's alone)."""
+    allocation and first touch included, as a peer's time includes its own arrays (the result's
+    ``wall_time`` is the loop's alone)."""
     t0 = time.perf_counter()
     res = engine.run(duration, **kwargs)
     return res, time.perf_counter() - t0

@@ -71,7 +71,8 @@ def gather(db, plugins=()) -> dict[str, bytes]:
             p = spec_path(name, home)
             if p.is_file():
                 for f in (p, *siblings(p)):
-                    out[str(f)] = f.read_bytes()
+                    if str(f) not in out:  # (files of one folder named more than once: read once)
+                        out[str(f)] = f.read_bytes()
         except (OSError, ValueError):  # a text that only looks like a path (too long a name, a NUL)
             continue
     return out
