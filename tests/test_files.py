@@ -78,10 +78,12 @@ def test_a_folder_with_a_missing_or_different_file_is_read_from_the_driver_s_cop
     assert files.local(same) == same and files.local(changed) == changed
 
 
-def test_a_python_file_travels_with_the_modules_beside_it(tmp_path):
+def test_a_python_file_travels_with_the_modules_and_packages_beside_it(tmp_path):
     team = tmp_path / "team"
-    (team / "pkg").mkdir(parents=True)
-    for name in ("design.py", "helpers.py", "tuning.py", "pkg/__init__.py"):
+    for d in ("pkg/sub", "pkg/data", "pkg/.hidden", "notes"):
+        (team / d).mkdir(parents=True)
+    for name in ("design.py", "helpers.py", "tuning.py", "pkg/__init__.py", "pkg/lag.py", "pkg/sub/__init__.py",
+                 "pkg/sub/deep.py", "pkg/data/loose.py", "pkg/.hidden/__init__.py", "notes/draft.py"):
         (team / name).write_text("X = 1\n")
     (team / "notes.txt").write_text("not Python")
     (team / "gains.npz").write_bytes(b"data")
@@ -93,9 +95,41 @@ def test_a_python_file_travels_with_the_modules_beside_it(tmp_path):
     got = files.gather([_record("d", team / "team.xml", plugin="design.py:Cls", file="gains.npz")],
                        [str(crowd / "script0.py")])
 
-    assert sorted(got) == sorted(str(p.resolve()) for p in (team / "design.py", team / "helpers.py",
-                                                             team / "tuning.py", team / "gains.npz",
-                                                             crowd / "script0.py"))
+    # the packages whole (a subfolder without an __init__.py is no package, a hidden one is left alone)
+    travelling = ("design.py", "helpers.py", "tuning.py", "gains.npz", "pkg/__init__.py", "pkg/lag.py",
+                  "pkg/sub/__init__.py", "pkg/sub/deep.py")
+    assert sorted(got) == sorted([str((team / n).resolve()) for n in travelling] + [str(crowd / "script0.py")])
+
+
+def test_packages_that_would_make_too_many_files_stay_behind(tmp_path):
+    team = tmp_path / "team"
+    (team / "big").mkdir(parents=True)
+    for name in ("design.py", "helpers.py", "big/__init__.py"):
+        (team / name).write_text("")
+    for i in range(files.SIBLINGS_MAX):
+        (team / "big" / f"m{i}.py").write_text("")
+    assert files.siblings(team / "design.py") == [team / "helpers.py"]
+    (team / "big" / "m0.py").unlink()
+    for i in range(1, files.SIBLINGS_MAX):
+        (team / "big" / f"m{i}.py").unlink()
+    assert files.siblings(team / "design.py") == [team / "helpers.py", team / "big" / "__init__.py"]
+
+
+def test_a_worker_copies_a_folder_with_its_packages_as_it_lies(tmp_path):
+    driver = tmp_path / "driver"
+    (driver / "pkg" / "sub").mkdir(parents=True)
+    names = ("design.py", "helpers.py", "pkg/__init__.py", "pkg/lag.py", "pkg/sub/__init__.py", "pkg/sub/deep.py")
+    for name in names:
+        (driver / name).write_text(f"NAME = {name!r}\n")
+    sent = files.gather([], [str(driver / "design.py")])
+    shutil.rmtree(driver)
+
+    made = files.install(sent)
+
+    home = files.local(driver / "design.py").parent
+    assert home != driver and len(made) == len(names)
+    for name in names:
+        assert files.local(driver / name) == home / name and (home / name).read_text() == f"NAME = {name!r}\n"
 
 
 def _helper_design(folder: Path, gain: float) -> Path:
@@ -114,7 +148,8 @@ def fresh_imports():
     path = list(sys.path)
     yield
     sys.path[:] = path
-    sys.modules.pop("team_helpers_x7", None)
+    for name in ("team_helpers_x7", "team_pkg_x7", "team_pkg_x7.lag"):
+        sys.modules.pop(name, None)
 
 
 def test_a_design_file_imports_the_modules_beside_it(tmp_path, fresh_imports):
@@ -161,6 +196,35 @@ def test_a_dask_worker_without_the_plugin_and_design_files_flies_the_driver_s(tm
         assert Path(sys.modules["team_helpers_x7"].__file__).parent == files.local(design.resolve()).parent
     finally:
         STATE.pop("fes-campaign-files", None)
+
+
+def test_a_design_file_imports_a_package_beside_it_here_and_from_a_worker_s_copy(tmp_path, fresh_imports):
+    """A package beside a design file imports by name, locally and from the copies a worker keeps where the
+    driver's folder is missing; the campaign's fingerprint covers its modules."""
+    from fes.fdd.registry import load_design_class
+
+    driver = tmp_path / "driver"
+    (driver / "team_pkg_x7").mkdir(parents=True)
+    (driver / "team_pkg_x7" / "__init__.py").write_text("")
+    (driver / "team_pkg_x7" / "lag.py").write_text("GAIN = 6.0\n")
+    design = driver / "team_design_x7.py"
+    design.write_text(DESIGNS.read_text() + "\n\nfrom team_pkg_x7.lag import GAIN\n\n\n"
+                      "class Scaled(TrackingMonitor):\n    name = 'scaled'\n    gain = GAIN\n")
+    sent = files.gather([_record("d", driver / "team.xml", plugin="team_design_x7.py:Scaled")])
+    assert sorted(sent) == [str(driver / n) for n in ("team_design_x7.py", "team_pkg_x7/__init__.py", "team_pkg_x7/lag.py")]
+
+    assert load_design_class(f"{design}:Scaled").gain == 6.0
+    assert files.imported_beside(design) == [driver / "team_pkg_x7" / "__init__.py", driver / "team_pkg_x7" / "lag.py"]
+
+    for name in ("team_pkg_x7", "team_pkg_x7.lag"):
+        sys.modules.pop(name)
+    sys.path.remove(str(driver))
+    shutil.rmtree(driver)
+    files.install(sent)
+    cls = load_design_class(f"{design}:Scaled")
+    assert cls.gain == 6.0
+    copy = files.local(design)
+    assert copy != design and Path(sys.modules["team_pkg_x7.lag"].__file__) == copy.parent / "team_pkg_x7" / "lag.py"
 
 
 def test_a_copy_that_cannot_be_kept_is_a_clear_error(tmp_path, monkeypatch):

@@ -8,9 +8,9 @@ file is missing or differs (:func:`install`). Whoever reads one of these files a
 is in this process; a module imported from a copy keeps the name it has on the driver (derived from the
 driver's path), so that classes pickle by the same name everywhere.
 
-A Python file travels with the other Python modules of its folder (:func:`siblings`), which it may import by
-name: a worker copies such a folder whole, the modules side by side, and the importer puts the folder of the
-file (or of its copy) on ``sys.path`` (:func:`search_beside`), as Python does for a script's folder.
+A Python file travels with the other Python modules and the packages of its folder (:func:`siblings`), which
+it may import by name: a worker copies such a folder whole, as it lies, and the importer puts the folder of
+the file (or of its copy) on ``sys.path`` (:func:`search_beside`), as Python does for a script's folder.
 """
 
 from __future__ import annotations
@@ -79,19 +79,42 @@ def gather(db, plugins=()) -> dict[str, bytes]:
 
 
 def siblings(path: str | os.PathLike) -> list[Path]:
-    """The other Python modules (``*.py``) of the folder of the Python file ``path``, which it may import by
-    name; none for a file of another kind, or in a folder of more than :data:`SIBLINGS_MAX` of them.
-    Subfolders (packages) are not included."""
+    """The other Python modules (``*.py``) of the folder of the Python file ``path`` and the Python files of
+    the packages in that folder (its subfolders with an ``__init__.py``, and theirs), which the file may
+    import by name; none for a file of another kind. A folder of more than :data:`SIBLINGS_MAX` modules is
+    no team's package but a collection (a home folder): its file travels alone. The packages are left out
+    where their files would make more than that (the modules beside the file still travel)."""
     p = Path(path)
     if p.suffix != ".py":
         return []
     found = sorted(f for f in p.parent.glob("*.py") if f.is_file() and f.name != p.name)
-    return found if len(found) < SIBLINGS_MAX else []  # (itself and the others)
+    if len(found) >= SIBLINGS_MAX:  # (itself and the others)
+        return []
+    packaged = _package_files(p.parent, SIBLINGS_MAX - 1 - len(found))
+    return found + (packaged or [])
+
+
+def _package_files(folder: Path, room: int) -> list[Path] | None:
+    """The ``*.py`` files of the packages in ``folder`` (subfolders with an ``__init__.py``, their subpackages
+    too; neither hidden folders nor links to folders), sorted; None where there are more than ``room``."""
+    out = []
+    for top in sorted(d for d in folder.iterdir() if _is_package(d)):
+        for here, dirs, names in os.walk(top):
+            dirs[:] = sorted(d for d in dirs if _is_package(Path(here) / d))
+            out.extend(Path(here) / n for n in sorted(names) if n.endswith(".py") and (Path(here) / n).is_file())
+            if len(out) > room:
+                return None
+    return out
+
+
+def _is_package(d: Path) -> bool:
+    return not d.name.startswith(".") and not d.is_symlink() and (d / "__init__.py").is_file()
 
 
 def search_beside(source: str | os.PathLike) -> None:
     """Put the folder of the Python file ``source`` (a design or plugin file, or a worker's copy of it) at the
-    front of ``sys.path``, once: the modules beside it import by name, as they do beside a script."""
+    front of ``sys.path``, once: the modules and packages beside it import by name, as they do beside a
+    script."""
     folder = str(Path(source).resolve().parent)
     if folder not in sys.path:
         sys.path.insert(0, folder)
@@ -99,34 +122,56 @@ def search_beside(source: str | os.PathLike) -> None:
 
 def imported_beside(path: str | os.PathLike) -> list[Path]:
     """The files of the modules this process imported from the folder of the Python file ``path`` through
-    :func:`search_beside` (the sibling modules a design file imports by name), sorted."""
+    :func:`search_beside` (the modules and packages a design file imports by name), sorted."""
     p = Path(path).resolve()
     folder = str(p.parent)
     found = {getattr(m, "__file__", None) for m in list(sys.modules.values())}
-    return sorted(Path(f) for f in found if f and os.path.dirname(f) == folder and Path(f) != p)
+    return sorted(Path(f) for f in found if f and Path(f) != p and _beside(f, folder))
+
+
+def _beside(file: str, folder: str) -> bool:
+    """Whether ``file`` is a module of ``folder`` or of a package in it (every folder between them one with an
+    ``__init__.py``)."""
+    here = os.path.dirname(file)
+    while here != folder:
+        if not here.startswith(folder + os.sep) or not os.path.isfile(os.path.join(here, "__init__.py")):
+            return False
+        here = os.path.dirname(here)
+    return True
 
 
 def install(contents: dict[str, bytes]) -> dict[str, Path]:
-    """Keep copies of the files of ``contents`` (by the driver's absolute paths), folder by folder: where this
-    machine's file at one of a folder's paths is missing or holds other bytes, all of that folder's files
-    are copied side by side into a folder of the temporary directory named by their names and digests, and
-    :func:`local` gives the copies (so that a module imported from a copy finds its siblings as the driver
-    has them). Returns the copies made or found (path -> copy)."""
+    """Keep copies of the files of ``contents`` (by the driver's absolute paths), folder by folder (a folder
+    with the packages in it that came with it): where this machine's file at one of a folder's paths is
+    missing or holds other bytes, all of that folder's files are copied, as they lie in it, into a folder of
+    the temporary directory named by their names and digests, and :func:`local` gives the copies (so that a
+    module imported from a copy finds its siblings and packages as the driver has them). Returns the copies
+    made or found (path -> copy)."""
     made = {}
     folders: dict[str, dict[str, bytes]] = defaultdict(dict)
     for path, data in contents.items():
-        folders[os.path.dirname(path)][path] = data
-    for group in folders.values():
+        folders[_home_folder(path, contents)][path] = data
+    for root, group in folders.items():
         shas = {path: hashlib.sha256(data).hexdigest() for path, data in group.items()}
         if all(Path(path).is_file() and digest(path) == sha for path, sha in shas.items()):
             for path in group:
                 _COPIES.pop(path, None)
             continue
-        key = hashlib.sha256("".join(f"{os.path.basename(p)}\0{shas[p]}\n" for p in sorted(group)).encode())
+        inside = {path: os.path.relpath(path, root) for path in group}
+        key = hashlib.sha256("".join(f"{inside[p]}\0{shas[p]}\n" for p in sorted(group)).encode())
         home = Path(tempfile.gettempdir()) / "fes-files" / key.hexdigest()[:16]
         for path, data in group.items():
-            made[path] = _keep(path, data, shas[path], home / os.path.basename(path))
+            made[path] = _keep(path, data, shas[path], home / inside[path])
     return made
+
+
+def _home_folder(path: str, contents) -> str:
+    """The folder whose copy holds the copy of ``path``: its own, or above a package whose ``__init__.py`` came
+    with it, the folder that holds the package."""
+    folder = os.path.dirname(path)
+    while os.path.join(folder, "__init__.py") in contents and os.path.dirname(folder) != folder:
+        folder = os.path.dirname(folder)
+    return folder
 
 
 def _keep(path: str, data: bytes, sha: str, copy: Path) -> Path:
