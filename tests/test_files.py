@@ -211,7 +211,8 @@ def test_a_design_file_imports_a_package_beside_it_here_and_from_a_worker_s_copy
     design.write_text(DESIGNS.read_text() + "\n\nfrom team_pkg_x7.lag import GAIN\n\n\n"
                       "class Scaled(TrackingMonitor):\n    name = 'scaled'\n    gain = GAIN\n")
     sent = files.gather([_record("d", driver / "team.xml", plugin="team_design_x7.py:Scaled")])
-    assert sorted(sent) == [str(driver / n) for n in ("team_design_x7.py", "team_pkg_x7/__init__.py", "team_pkg_x7/lag.py")]
+    names = ("team_design_x7.py", "team_pkg_x7/__init__.py", "team_pkg_x7/lag.py")
+    assert sorted(sent) == [str(driver / n) for n in names]
 
     assert load_design_class(f"{design}:Scaled").gain == 6.0
     assert files.imported_beside(design) == [driver / "team_pkg_x7" / "__init__.py", driver / "team_pkg_x7" / "lag.py"]

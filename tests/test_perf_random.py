@@ -91,13 +91,14 @@ def test_normals_rows_draw_each_stream_into_its_row(mode):
     mode("numba")
     runs = np.arange(50, 114)
     names = ["a.noise", "b.noise", "c.noise"]
-    states = np.stack([RunStreams(3, runs, name)._states for name in names])
+    states = np.stack([RunStreams(3, runs, name)._states.T for name in names])  # (streams, 4, runs)
     out = np.full((700, 5, len(runs)), 7.0)
     kr.normals_rows(states, np.array([4, 0, 2]), out[:300])
     kr.normals_rows(states, np.array([4, 0, 2]), out[300:])  # and the streams go on
     for name, row in zip(names, (4, 0, 2)):
         want = np.stack([g.standard_normal(700) for g in _numpy_runs(3, runs, name)], axis=1)
         np.testing.assert_array_equal(out[:, row], want, err_msg=name)
+    assert np.abs(out[:, [4, 0, 2]]).max() > 3.6541528853610088  # the tail was drawn (and the wedges, surely)
     assert np.all(out[:, [1, 3]] == 7.0)
 
 

@@ -2,14 +2,18 @@
 
 A run's random stream is ``Generator(PCG64(SeedSequence(seed, spawn_key=(run, stream_id))))``
 (:class:`fes.graph.block.RunStreams`). numpy draws each run's numbers in a call of its own (some 15 ns a
-normal here, plus the call); :func:`normals` draws the very same numbers, in the same order per run, for
-all runs of a batch in one loop with the runs innermost (their generators are independent, so the processor
-overlaps them): about 4 ns a normal, 2 ns a uniform.
+normal here, plus the call); :func:`normals` and :func:`normals_rows` draw the very same numbers, in the
+same order per run, for all runs of a batch at once, a step and a stream at a time: every run's first 64-bit
+draw and first try of the ziggurat in one loop that the compiler vectorises (:func:`_first_tries`; their
+generators are independent), then, one by one, the runs whose first try was rejected (about one in 70). At
+2,048 runs and 25 streams that took 2.1 to 2.3 ns a normal, against 3.6 to 3.9 for the loop that drew each
+normal whole, run after run (some 2 ns a uniform).
 
 - PCG64 (numpy's ``pcg64.h``): a 128-bit LCG ``s = s a + c`` with XSL-RR output, kept here as four uint64
-  words per run (state high and low, increment high and low); the step is done on LLVM's 128-bit integers
-  (:func:`_lcg128`: one 64 x 64 -> 128 bit multiply and two 64-bit ones; written out in 64-bit words with the
-  high product apart it took four, and a draw 3.7 ns instead of 3.2);
+  words per run (state high and low, increment high and low). A run drawn alone steps on LLVM's 128-bit
+  integers (:func:`_lcg128`: one 64 x 64 -> 128 bit multiply and two 64-bit ones); the vectorised loop in
+  64-bit words, the high word of the low product from 32-bit halves (:func:`_mulhi64`), which AVX-512 does
+  eight runs at a time;
 - ``next_double`` = ``(next_uint64 >> 11) / 2^53``;
 - the standard normal is numpy's ziggurat (``random_standard_normal`` in numpy's ``distributions.c``), with
   its tables (:mod:`.ziggurat_tables`, from ``tools/ziggurat_tables.py``): one 64-bit draw per normal in
@@ -20,8 +24,8 @@ overlaps them): about 4 ns a normal, 2 ns a uniform.
   ``generate_state``) and PCG64's ``set_seed`` for all runs of a stream in one loop, the states numpy's objects
   give (0.15 against some 14 us a run at 2,048 runs: a campaign seeds every chunk's streams anew).
 
-The helpers take the state array and a row index, never a row view: a view per draw would cost a reference
-count update (a call) per number.
+The helpers take the state array and a row index, or the state words themselves, never a row view: a view per
+draw would cost a reference count update (a call) per number.
 
 :func:`check` compares the two on a few thousand numbers of several streams; :class:`RunStreams` uses this
 path only where the check passes (so a numpy release with other tables falls back to numpy, not to other
@@ -41,6 +45,8 @@ from . import ziggurat_tables as _z
 _MUL_HI = np.uint64(2549297995355413924)  # PCG64's 128-bit multiplier, high and low words
 _MUL_LO = np.uint64(4865540595714422341)
 _M52 = np.uint64(0x000FFFFFFFFFFFFF)
+_M32 = np.uint64(0xFFFFFFFF)
+_S32 = np.uint64(32)
 _KI = np.array(_z.KI, dtype=np.uint64)
 _WI = np.array(_z.WI, dtype=np.float64)
 _FI = np.array(_z.FI, dtype=np.float64)
@@ -72,20 +78,27 @@ def _lcg128(typingctx, hi, lo, inc_hi, inc_lo):
 
 
 @jit(inline=True)
+def _output(hi, lo):
+    """PCG64's XSL-RR output of the state ``(hi, lo)``: the high and low words xored, rotated right by the top
+    six bits."""
+    rot = hi >> np.uint64(58)
+    v = hi ^ lo
+    return (v >> rot) | (v << ((np.uint64(64) - rot) & np.uint64(63)))
+
+
+@jit(inline=True)
 def _next64(s, i):
     """Advance PCG64 state ``s[i]`` (``s`` uint64 (runs, 4): state hi, lo, increment hi, lo) and return its
     next output."""
     nhi, nlo = _lcg128(s[i, 0], s[i, 1], s[i, 2], s[i, 3])
     s[i, 0] = nhi
     s[i, 1] = nlo
-    rot = nhi >> np.uint64(58)
-    v = nhi ^ nlo
-    return (v >> rot) | (v << ((np.uint64(64) - rot) & np.uint64(63)))
+    return _output(nhi, nlo)
 
 
 @jit(inline=True)
 def _next_double(s, i):
-    return float(np.int64(_next64(s, i) >> np.uint64(11))) * (1.0 / 9007199254740992.0)
+    return _as_double(_next64(s, i))
 
 
 @jit(inline=True)
@@ -99,34 +112,87 @@ def _first_try(r):
     return idx, rabs, x, rabs < _KI[idx]
 
 
-@jit(inline=True)
-def _normal(s, i):
-    """numpy's ``random_standard_normal`` on PCG64 state ``s[i]``."""
-    idx, rabs, x, accept = _first_try(_next64(s, i))
-    while not accept:
+@jit
+def _rejected(hi, lo, inc_hi, inc_lo, idx, rabs, x):
+    """The rest of numpy's ziggurat after a first try that its layer's rectangle did not accept (about one in
+    70): the wedge or the tail, and the tries after, from the PCG64 state ``(hi, lo)`` of increment
+    ``(inc_hi, inc_lo)``. Returns the normal and the state after it (words, not an array: the caller's
+    layout is its own)."""
+    while True:
         if idx == 0:
             while True:
-                xx = -_INV_R * np.log1p(-_next_double(s, i))
-                yy = -np.log1p(-_next_double(s, i))
+                hi, lo = _lcg128(hi, lo, inc_hi, inc_lo)
+                xx = -_INV_R * np.log1p(-_as_double(_output(hi, lo)))
+                hi, lo = _lcg128(hi, lo, inc_hi, inc_lo)
+                yy = -np.log1p(-_as_double(_output(hi, lo)))
                 if yy + yy > xx * xx:
-                    if (rabs >> np.uint64(8)) & np.uint64(1):
-                        return -(_R + xx)
-                    return _R + xx
-        elif (_FI[idx - 1] - _FI[idx]) * _next_double(s, i) + _FI[idx] < np.exp(-0.5 * x * x):
-            return x
-        idx, rabs, x, accept = _first_try(_next64(s, i))
-    return x
+                    return (-(_R + xx) if (rabs >> np.uint64(8)) & np.uint64(1) else _R + xx), hi, lo
+        else:
+            hi, lo = _lcg128(hi, lo, inc_hi, inc_lo)
+            if (_FI[idx - 1] - _FI[idx]) * _as_double(_output(hi, lo)) + _FI[idx] < np.exp(-0.5 * x * x):
+                return x, hi, lo
+        hi, lo = _lcg128(hi, lo, inc_hi, inc_lo)
+        idx, rabs, x, accept = _first_try(_output(hi, lo))
+        if accept:
+            return x, hi, lo
+
+
+@jit(inline=True)
+def _as_double(r):
+    """numpy's ``next_double`` of the 64-bit draw ``r``: its top 53 bits over 2^53."""
+    return float(np.int64(r >> np.uint64(11))) * (1.0 / 9007199254740992.0)
+
+
+@jit(inline=True)
+def _mulhi64(a, b):
+    """The high word of the 128-bit product of two uint64 words, from their 32-bit halves: a loop over runs
+    of it vectorises, where one of :func:`_lcg128`'s 128-bit product does not."""
+    a0, a1 = a & _M32, a >> _S32
+    b0, b1 = b & _M32, b >> _S32
+    p00, p01, p10, p11 = a0 * b0, a0 * b1, a1 * b0, a1 * b1
+    mid = (p00 >> _S32) + (p01 & _M32) + (p10 & _M32)
+    return p11 + (p01 >> _S32) + (p10 >> _S32) + (mid >> _S32)
+
+
+@jit
+def _first_tries(st, out, accepted):
+    """One draw of every run of a stream, PCG64's state words ``st`` (4, runs) as rows (state hi, lo, increment
+    hi, lo), each run's ziggurat first try: ``out`` its candidate, ``accepted`` whether the candidate is the
+    normal. A loop that vectorises: the state step in 64-bit words (the low product, the high one from
+    halves, the carry by a select), the tables read by gathers."""
+    hi_, lo_, ih_, il_ = st[0], st[1], st[2], st[3]
+    for r in range(out.shape[0]):
+        hi, lo = hi_[r], lo_[r]
+        plo = lo * _MUL_LO
+        nlo = plo + il_[r]
+        carry = np.uint64(1) if nlo < plo else np.uint64(0)
+        nhi = hi * _MUL_LO + lo * _MUL_HI + _mulhi64(lo, _MUL_LO) + ih_[r] + carry
+        hi_[r], lo_[r] = nhi, nlo
+        _, _, x, ok = _first_try(_output(nhi, nlo))
+        out[r] = x
+        accepted[r] = ok
 
 
 @jit
 def normals(states, out):
     """Standard normals into ``out`` (steps, runs, k): run ``r`` draws ``out[0, r, :]``, ``out[1, r, :]``, ...
-    in that order from its own state ``states[r]`` (runs, 4), as numpy's Generator fills (steps, k)."""
+    in that order from its own state ``states[r]`` (runs, 4), as numpy's Generator fills (steps, k). The
+    states are turned into rows for the call (:func:`_normals_row`)."""
     steps, runs, k = out.shape
+    st = np.empty((4, runs), dtype=np.uint64)
+    for r in range(runs):
+        for w in range(4):
+            st[w, r] = states[r, w]
+    row = np.empty(runs)
+    accepted = np.empty(runs, dtype=np.bool_)
+    rejected = np.empty(runs, dtype=np.int64)
     for j in range(steps):
         for c in range(k):
+            _normals_row(st, row, accepted, rejected)
             for r in range(runs):
-                out[j, r, c] = _normal(states, r)
+                out[j, r, c] = row[r]
+    for r in range(runs):
+        states[r, 0], states[r, 1] = st[0, r], st[1, r]
 
 
 @jit
@@ -141,21 +207,37 @@ def uniforms(states, out):
 
 @jit
 def normals_rows(states, rows, out):
-    """Standard normals of several streams into the rows of ``out`` (steps, M, runs): stream ``s`` (states
-    ``states[s]``, (S, runs, 4)) fills ``out[:, rows[s], :]``, each run its next ``steps`` numbers in order
-    (a bank of blocks' noise written in place, no copy per stream)."""
+    """Standard normals of several streams into the rows of ``out`` (steps, M, runs): stream ``s`` (its state
+    words as rows, ``states[s]``, (S, 4, runs): state hi, lo, increment hi, lo) fills ``out[:, rows[s], :]``,
+    each run its next ``steps`` numbers in order (a bank of blocks' noise written in place, no copy per
+    stream)."""
     steps, _, runs = out.shape
+    accepted = np.empty(runs, dtype=np.bool_)
+    rejected = np.empty(runs, dtype=np.int64)
     for j in range(steps):
         for q in range(states.shape[0]):
-            st = states[q]
-            m = rows[q]
-            for r in range(runs):
-                out[j, m, r] = _normal(st, r)
+            _normals_row(states[q], out[j, rows[q]], accepted, rejected)
+
+
+@jit(inline=True)
+def _normals_row(st, row, accepted, rejected):
+    """The next normal of every run of a stream into ``row`` (runs,), from the state words ``st`` (4, runs)
+    as rows: every run's first try in one loop that vectorises (:func:`_first_tries`), then the runs it did
+    not accept (one in 70 or so; ``accepted`` and ``rejected`` scratch of the runs' length) one by one
+    (:func:`_rejected`)."""
+    _first_tries(st, row, accepted)
+    n = 0
+    for r in range(row.shape[0]):  # the runs to finish, listed without a branch
+        rejected[n] = r
+        n += 0 if accepted[r] else 1
+    for k in range(n):
+        r = rejected[k]
+        idx, rabs, x, _ = _first_try(_output(st[0, r], st[1, r]))  # the try again, from its state
+        row[r], st[0, r], st[1, r] = _rejected(st[0, r], st[1, r], st[2, r], st[3, r], idx, rabs, x)
 
 
 # numpy's SeedSequence (``bit_generator.pyx``, after O'Neill's ``seed_seq_fe``): a pool of four 32-bit words
 # hashed from the entropy, then hashed out into the generator's seed
-_M32 = np.uint64(0xFFFFFFFF)
 _SHIFT = np.uint64(16)
 _INIT_A, _MULT_A = np.uint64(0x43B0D7E5), np.uint64(0x931E8875)
 _INIT_B, _MULT_B = np.uint64(0x8B51F9DD), np.uint64(0x58F38DED)

@@ -207,8 +207,8 @@ class WhiteBank:
             if st is None:  # numpy's own generators (the compiled draws failed their check)
                 self._compiled = False
                 return
-            states.append(st)
-        self._initial = np.stack(states) if states else np.zeros((0, self.n_runs, 4), dtype=np.uint64)
+            states.append(st.T)  # the words as rows (normals_rows's layout)
+        self._initial = np.stack(states) if states else np.zeros((0, 4, self.n_runs), dtype=np.uint64)
         self._states = self._initial.copy()
         self._now = np.zeros((1, len(self.seqs), self.n_runs))  # rows of blocks without noise stay 0
         from ..kernels.random import normals_rows
