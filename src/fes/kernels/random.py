@@ -6,7 +6,7 @@ normal here, plus the call); :func:`normals` and :func:`normals_rows` draw the v
 same order per run, for all runs of a batch at once, a step and a stream at a time: every run's first 64-bit
 draw and first try of the ziggurat in one loop that the compiler vectorises (:func:`_first_tries`; their
 generators are independent), then, one by one, the runs whose first try was rejected (about one in 70). At
-2,048 runs and 25 streams that took 2.1 to 2.3 ns a normal, against 3.6 to 3.9 for the loop that drew each
+2,048 runs and 25 streams that took 1.9 to 2.3 ns a normal, against 2.9 to 3.9 for the loop that drew each
 normal whole, run after run (some 2 ns a uniform).
 
 - PCG64 (numpy's ``pcg64.h``): a 128-bit LCG ``s = s a + c`` with XSL-RR output, kept here as four uint64
@@ -223,7 +223,7 @@ def normals_rows(states, rows, out):
 def _normals_row(st, row, accepted, rejected):
     """The next normal of every run of a stream into ``row`` (runs,), from the state words ``st`` (4, runs)
     as rows: every run's first try in one loop that vectorises (:func:`_first_tries`), then the runs it did
-    not accept (one in 70 or so; ``accepted`` and ``rejected`` scratch of the runs' length) one by one
+    not accept (about one in 70; ``accepted`` and ``rejected`` scratch of the runs' length) one by one
     (:func:`_rejected`)."""
     _first_tries(st, row, accepted)
     n = 0
