@@ -109,9 +109,8 @@ def test_packages_that_would_make_too_many_files_stay_behind(tmp_path):
     for i in range(files.SIBLINGS_MAX):
         (team / "big" / f"m{i}.py").write_text("")
     assert files.siblings(team / "design.py") == [team / "helpers.py"]
-    (team / "big" / "m0.py").unlink()
-    for i in range(1, files.SIBLINGS_MAX):
-        (team / "big" / f"m{i}.py").unlink()
+    for f in (team / "big").glob("m*.py"):
+        f.unlink()
     assert files.siblings(team / "design.py") == [team / "helpers.py", team / "big" / "__init__.py"]
 
 

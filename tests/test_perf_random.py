@@ -98,7 +98,7 @@ def test_normals_rows_draw_each_stream_into_its_row(mode):
     for name, row in zip(names, (4, 0, 2)):
         want = np.stack([g.standard_normal(700) for g in _numpy_runs(3, runs, name)], axis=1)
         np.testing.assert_array_equal(out[:, row], want, err_msg=name)
-    assert np.abs(out[:, [4, 0, 2]]).max() > 3.6541528853610088  # the tail was drawn (and the wedges, surely)
+    assert np.abs(out[:, [4, 0, 2]]).max() > 3.6541528853610088  # the tail was drawn
     assert np.all(out[:, [1, 3]] == 7.0)
 
 
