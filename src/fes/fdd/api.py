@@ -703,9 +703,10 @@ class DesignBlock(Block):
         from ..files import imported_beside
         from .registry import FILE_MODULE_PREFIX
 
-        files = [f for f in map(source_file, (type(self), type(self.design))) if f is not None]
         cls = type(self.design)
-        if cls.__module__.startswith(FILE_MODULE_PREFIX) and (own := source_file(cls)) is not None:
+        own = source_file(cls)
+        files = [f for f in (source_file(type(self)), own) if f is not None]
+        if own is not None and cls.__module__.startswith(FILE_MODULE_PREFIX):
             files.extend(imported_beside(own))
         files.extend(Path(f) for f in getattr(self.design, "source_files", ()))
         return list(dict.fromkeys(files))

@@ -179,10 +179,7 @@ def normals(states, out):
     in that order from its own state ``states[r]`` (runs, 4), as numpy's Generator fills (steps, k). The
     states are turned into rows for the call (:func:`_normals_row`)."""
     steps, runs, k = out.shape
-    st = np.empty((4, runs), dtype=np.uint64)
-    for r in range(runs):
-        for w in range(4):
-            st[w, r] = states[r, w]
+    st = np.ascontiguousarray(states.T)
     row = np.empty(runs)
     accepted = np.empty(runs, dtype=np.bool_)
     rejected = np.empty(runs, dtype=np.int64)
