@@ -49,13 +49,27 @@ def test_the_scenarios_of_the_benchmark_are_there(db, ours):
     assert "sc_base" not in ours and is_abstract(db["sc_base"])
 
 
-def test_an_abstract_scenario_that_cannot_fly_says_why(db, capsys, tmp_path):
-    """A base that others complete (sc_base leaves the gusts to them) is refused first for what it is, with the
-    scenarios to fly instead, then for the inputs it leaves unconnected."""
-    assert main(["simulate", "sc_base", "-o", str(tmp_path / "unused.h5")]) == 2
-    err = capsys.readouterr().err.splitlines()
-    assert "'sc_base' is abstract" in err[0] and "sc_base_calm" in err[0]
-    assert any("not connected" in line for line in err[1:])
+@pytest.mark.parametrize("base", ["sc_base", "sc_base_calm"])
+def test_an_abstract_scenario_is_refused_with_the_ones_to_fly(db, capsys, tmp_path, base):
+    """A base is refused for what it is, with the scenarios to fly that extend it, whether it leaves inputs open
+    (sc_base leaves the gusts to them) or would assemble (sc_base_calm); nothing is written."""
+    out = tmp_path / "unused.h5"
+    assert main(["simulate", base, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    def flyable_below(base):
+        for r in db.of_type("scenario"):
+            if any(lk.to == base for lk in r.role_links("extends")):
+                yield from flyable_below(r.id) if is_abstract(r) else [r.id]
+
+    below = sorted(set(flyable_below(base)))
+    assert f"'{base}' is abstract" in err and below and all(b in err for b in below)
+    assert not out.exists()
+
+
+def test_an_unknown_scenario_lists_the_ones_to_fly(db, capsys, tmp_path):
+    assert main(["simulate", "sc_nope", "-o", str(tmp_path / "unused.h5")]) == 2
+    listed = capsys.readouterr().err.split("scenarios: ", 1)[1].replace(",", " ").split()
+    assert set(listed) == set(scenario_ids(db))
 
 
 def test_every_scenario_starts_trimmed_inside_the_envelope_with_a_requirement(db, ours):
@@ -239,3 +253,46 @@ def test_a_requirement_without_a_masking_time_says_it_takes_the_campaign_s():
     db = load()
     assert requirement_summary(db["req_disturbance"]).endswith("the campaign's masking time")
     assert requirement_summary(db["req_jamming"]).endswith("masking 5 s")
+
+
+def test_a_campaign_of_an_abstract_scenario_is_refused_at_its_link(tmp_path, capsys):
+    import shutil
+
+    root = tmp_path / "fesdb"
+    shutil.copytree(shipped_database_dir(), root)
+    designs = root / "designs.xml"
+    text = designs.read_text(encoding="utf-8")
+    link = '<link role="scenario" to="sc_gust_lateral"/>'
+    assert text.count(link) == 1
+    designs.write_text(text.replace(link, '<link role="scenario" to="sc_base_calm"/>'), encoding="utf-8")
+    line = text[: text.index(link)].count("\n") + 1
+    out = tmp_path / "out.h5"
+    assert main(["campaign", "run", "benchmark", "--db", str(root), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert f"designs.xml:{line}:" in err and "'sc_base_calm' is abstract" in err
+    assert not out.exists()
+
+
+def test_validate_refuses_a_fault_that_would_begin_after_the_flight(tmp_path, capsys):
+    import shutil
+
+    root = tmp_path / "fesdb"
+    shutil.copytree(shipped_database_dir(), root)
+    faults = root / "faults.xml"
+    text = faults.read_text(encoding="utf-8")
+    start = text.index('<record id="f_ail_li_liquid_jam"')
+    onset = text.index('<parameter name="onset" value="20" unit="s">', start)
+    bounds = '<uncertainty distribution="uniform" low="10" high="30"/>'
+    assert text.index(bounds, onset) < text.index("</parameter>", onset)
+    late = (text[:onset] + text[onset:].replace('value="20"', 'value="75"', 1)
+            .replace(bounds, '<uncertainty distribution="uniform" low="70" high="80"/>', 1))
+    faults.write_text(late, encoding="utf-8")
+    line = text[:onset].count("\n") + 1
+    assert main(["validate", str(root)]) == 2
+    err = capsys.readouterr().err
+    duration = resolve_scenario(load(), "sc_ail_li_liquid_jam").duration
+    assert f"faults.xml:{line}:" in err and "'sc_ail_li_liquid_jam'" in err and f"({duration:g} s)" in err
+    assert "drawn from 70 s" in err
+    # the same fault beginning within the flight for some of its draws is a scenario to fly
+    faults.write_text(late.replace('low="70"', f'low="{duration - 5:g}"', 1), encoding="utf-8")
+    assert main(["validate", str(root)]) == 0

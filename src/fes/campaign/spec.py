@@ -28,6 +28,7 @@ import numpy as np
 
 from ..db.model import Database, Record
 from ..errors import Location, ProblemList, ProblemsError, UsageError
+from ..graph.assemble import abstract_problem
 
 CAMPAIGN_TYPE = "campaign"
 SAMPLING_METHODS = ("random", "lhs", "grid")
@@ -303,6 +304,9 @@ class CampaignSpec:
             elif link.role == "scenario" and db[link.to].type != "scenario":
                 problems.add(link.location if link.location != Location() else rec.location,
                              f"campaign {rec.id!r} links {link.to!r} as a scenario, but it is a {db[link.to].type!r}")
+            elif link.role == "scenario" and (base := abstract_problem(db, link.to)) is not None:
+                problems.add(link.location if link.location != Location() else rec.location,
+                             f"campaign {rec.id!r} links {link.to!r}: {base.message}")
         problems.raise_if_any(CampaignError)
         return spec
 

@@ -60,15 +60,20 @@ def _load(paths):
 
 
 def cmd_validate(args) -> int:
+    from ..graph.assemble import scenario_problems
+
     try:
         database = _load(args.paths)
+        problems = scenario_problems(database)  # the scenarios as wholes, once every record holds
     except DatabaseError as exc:
+        problems = exc.problems
+    if problems:
         if args.json:
-            print(json.dumps({"ok": False, "problems": [p.as_dict() for p in exc.problems]}, indent=2))
+            print(json.dumps({"ok": False, "problems": [p.as_dict() for p in problems]}, indent=2))
         else:
-            for p in exc.problems:
+            for p in problems:
                 print(p, file=sys.stderr)
-            n = len(exc.problems)
+            n = len(problems)
             print(f"fes validate: {n} problem{'s' if n != 1 else ''}", file=sys.stderr)
         return 2
     summary = {

@@ -125,23 +125,28 @@ def is_abstract(record: Record) -> bool:
     return p is not None and float(np.asarray(p.value)) > 0.5
 
 
-def abstract_hint(db: Database, scenario_id: str, error: AssemblyError) -> AssemblyError:
-    """``error`` (the assembly of ``scenario_id`` failed) led by what explains it where the scenario is abstract:
-    a base that other scenarios complete (an input a base leaves to them is not connected in it)."""
+def abstract_problem(db: Database, scenario_id: str) -> Problem | None:
+    """Why ``scenario_id`` is not one to fly where it is abstract, naming the scenarios to fly that extend it
+    (through other bases too); None where it is not (or is not a scenario)."""
     record = db.records.get(scenario_id)
     if record is None or record.type != SCENARIO_TYPE or not is_abstract(record):
-        return error
-    below = [r.id for r in db.of_type(SCENARIO_TYPE) if any(lk.to == scenario_id for lk in r.role_links("extends"))]
-    hint = Problem(record.location, f"scenario {scenario_id!r} is abstract (abstract = 1): a base that other "
+        return None
+    below, bases, seen = [], [scenario_id], {scenario_id}
+    while bases:
+        base = bases.pop(0)
+        for r in db.of_type(SCENARIO_TYPE):
+            if r.id not in seen and any(lk.to == base for lk in r.role_links("extends")):
+                seen.add(r.id)
+                (bases if is_abstract(r) else below).append(r.id)
+    return Problem(record.location, f"scenario {scenario_id!r} is abstract (abstract = 1): a base that other "
                    "scenarios extend and complete, not one to fly" +
                    (f"; fly one that extends it: {', '.join(below)}" if below else ""), "abstract")
-    return AssemblyError([hint, *error.problems])
 
 
 def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
     """The scenario ``scenario_id`` with ``extends`` chains and ``group`` members expanded."""
     if scenario_id not in db:
-        known = ", ".join(sorted(r.id for r in db.of_type(SCENARIO_TYPE))) or "(none)"
+        known = ", ".join(sorted(r.id for r in db.of_type(SCENARIO_TYPE) if not is_abstract(r))) or "(none)"
         raise AssemblyError.single(f"no scenario {scenario_id!r} in the database; scenarios: {known}")
     record = db[scenario_id]
     if record.type != SCENARIO_TYPE:
@@ -189,6 +194,41 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
                 blk, port = link.port.rsplit(".", 1)
                 rewires[(blk, port)] = link.to
     return Scenario(scenario_id, record, members, parameters, rewires, initial, record.location)
+
+
+def scenario_problems(db: Database) -> list[Problem]:
+    """What makes a scenario of ``db`` (every one to fly) wrong as a whole, beyond its records' own checks: an
+    ``extends`` chain or a group that does not resolve, and a fault whose onset, every value its draws may
+    take, falls at or after the end of the flight (its runs would fly fault-free)."""
+    problems: list[Problem] = []
+    for record in db.of_type(SCENARIO_TYPE):
+        if record.type != SCENARIO_TYPE or is_abstract(record):
+            continue
+        try:
+            sc = resolve_scenario(db, record.id)
+        except AssemblyError as exc:
+            problems.extend(exc.problems)
+            continue
+        if "duration" not in sc.parameters:
+            continue
+        for rid in sc.members:
+            fault = db.records.get(rid)
+            onset = None if fault is None or not fault.type.startswith("fault.") else fault.parameters.get("onset")
+            if onset is None or onset.is_text:
+                continue
+            unc, nominal = onset.uncertainty, float(np.asarray(onset.value))
+            if unc is None:
+                earliest, shown = nominal, f"{nominal:g} s"
+            elif "low" in unc.args or unc.distribution == "choice":  # draws bounded below
+                earliest = float(np.min(unc.args["low" if "low" in unc.args else "values"]))
+                shown = f"{nominal:g} s (drawn from {earliest:g} s)"
+            else:  # a draw may fall anywhere
+                continue
+            if earliest >= sc.duration:
+                problems.append(Problem(onset.location, f"scenario {record.id!r}: fault {rid!r} begins at {shown}, "
+                                        f"at or after the end of the flight ({sc.duration:g} s): its runs would "
+                                        "fly fault-free", "onset"))
+    return problems
 
 
 def _expand_member(db: Database, rid: str, where: Location, stack: list[str]) -> list[str]:

@@ -41,7 +41,7 @@ def _simulate(args) -> int:
     import numpy as np
 
     from ..db import load
-    from .assemble import abstract_hint, assemble
+    from .assemble import abstract_problem, assemble
     from .engine import Engine
     from .io import write_simulation
 
@@ -53,10 +53,10 @@ def _simulate(args) -> int:
     if args.decimation is not None and args.decimation < 1:
         raise UsageError(f"--decimation must be at least 1 (every base step), got {args.decimation}")
     nominal = runs is None
-    try:
-        asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
-    except AssemblyError as exc:
-        raise abstract_hint(db, args.scenario, exc) from None
+    base = abstract_problem(db, args.scenario)
+    if base is not None:  # a base may well assemble (what it leaves open has defaults), but is not a scenario
+        raise AssemblyError([base])
+    asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
     sc = asm.scenario
     duration = sc.duration if args.duration is None else args.duration
     if not (math.isfinite(duration) and duration > 0):
