@@ -208,6 +208,25 @@ def test_fes_scenarios_lists_fault_condition_and_requirement(capsys, ours):
     assert "no scenario 'sc_nothing'" in capsys.readouterr().err
 
 
+def test_fes_scenarios_shows_each_fault_as_written_and_strict_json(db, capsys):
+    """A fault's own parameters in the file's units with their draws' range; a grid's point, which has no one
+    airspeed, is null in the JSON (which any strict reader takes), not NaN."""
+    fault = db["f_ail_li_liquid_jam"]
+    bias = fault.parameters["bias"]
+    deg = 180.0 / np.pi
+    low, high = (float(bias.uncertainty.args[k]) * deg for k in ("low", "high"))
+    assert bias.unit == "deg"
+    assert main(["scenarios", "sc_ail_li_liquid_jam"]) == 0
+    assert f"bias {float(bias.value) * deg:g} deg ({low:g} to {high:g})" in capsys.readouterr().out
+    assert main(["scenarios", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+    grid = [r for r in rows if r["flight_condition"].get("type") == "initial.lti_grid"]
+    assert grid and all(r["flight_condition"]["tas"] is None for r in grid)
+    jam = next(r for r in rows if r["id"] == "sc_ail_li_liquid_jam")["faults"][0]
+    assert {"name": "bias", "value": pytest.approx(float(bias.value) * deg), "unit": "deg",
+            "range": [pytest.approx(low), pytest.approx(high)]} in jam["parameters"]
+
+
 def test_campaigns_tuning_and_assessment(db, ours):
     from fes.campaign.spec import CampaignSpec
 

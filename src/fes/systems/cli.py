@@ -6,7 +6,9 @@ import json
 
 import numpy as np
 
+from ..db import units
 from ..db.cli import add_db_option
+from ..db.units import SI_UNIT
 from ..errors import UsageError
 from ..graph.assemble import is_abstract
 
@@ -44,6 +46,8 @@ def describe_scenario(db, scenario_id: str) -> dict:
                 "id": rid, "type": rec.type, "target": targets[0] if targets else "",
                 "onset_s": None if onset is None else float(np.asarray(onset.value)),
                 "onset_range_s": _support(onset),
+                "parameters": [_as_written(p) for name, p in rec.parameters.items()
+                               if name != "onset" and p.origin != "default"],
                 "description": rec.description,
             })
         elif rec.type == "atmosphere.wind":
@@ -57,8 +61,8 @@ def describe_scenario(db, scenario_id: str) -> dict:
     condition = {}
     if sc.initial and sc.initial in db:
         init = db[sc.initial]
-        condition = {"id": init.id, "type": init.type, "tas": float(np.asarray(init.get("tas", np.nan))),
-                     "altitude": float(np.asarray(init.get("altitude", np.nan))),
+        condition = {"id": init.id, "type": init.type, "tas": _number(init.get("tas")),
+                     "altitude": _number(init.get("altitude")),
                      "gamma_deg": float(np.asarray(init.get("gamma", 0.0))) * _DEG,
                      "turn_rate_deg_s": float(np.asarray(init.get("turn_rate", 0.0))) * _DEG}
     requirement = None
@@ -85,6 +89,30 @@ def _requirement_links(db, scenario_id: str) -> list[str]:
         parents = rec.role_links("extends")
         rid = parents[0].to if parents else ""
     return []
+
+
+def _number(value) -> float | None:
+    """A scalar value as a float; None for none (JSON's null) or one that is not a single number (a grid's)."""
+    if value is None or isinstance(value, str) or np.size(value) != 1:
+        return None
+    v = float(np.asarray(value).reshape(-1)[0])
+    return v if np.isfinite(v) else None
+
+
+def _as_written(p) -> dict:
+    """A parameter as the file wrote it: its name, nominal value in the file's unit and, for a uniform
+    uncertainty, the range its draws take, in the same unit."""
+    if p.is_text:
+        return {"name": p.name, "value": p.value}
+    u = units.UNITS.get(p.unit)
+    shown = (lambda v: u.from_si(v)) if u is not None else (lambda v: np.asarray(v, dtype=float))
+    value = shown(p.value)
+    out = {"name": p.name, "value": float(value) if np.size(value) == 1 else np.asarray(value).tolist(),
+           "unit": p.unit if u is not None else SI_UNIT.get(p.dimension, "1")}
+    support = _support(p)
+    if support is not None:
+        out["range"] = [float(shown(v)) for v in support]
+    return out
 
 
 def _support(p):
@@ -138,11 +166,12 @@ def _scenarios(args) -> int:
         print("no scenarios in the database")
         return 0
     for r in rows:
-        fault = ", ".join(f"{f['type'].removeprefix('fault.')} on {f['target']} at {_onset(f)}" for f in r["faults"])
+        fault = ", ".join(f"{f['type'].removeprefix('fault.')} on {f['target']} at {_onset(f)}"
+                          + "".join(f"; {_shown(q)}" for q in f["parameters"]) for f in r["faults"])
         fc = r["flight_condition"]
         if not fc:
             cond = "(no initial condition)"
-        elif not (np.isfinite(fc["tas"]) and np.isfinite(fc["altitude"])):  # a grid of points, one a run
+        elif fc["tas"] is None or fc["altitude"] is None:  # a grid of points, one a run
             cond = f"each run's own point of {fc['id']} ({fc['type']})"
         else:
             cond = f"{fc['tas']:g} m/s at {fc['altitude']:g} m" + (f", gamma {fc['gamma_deg']:g} deg"
@@ -155,6 +184,16 @@ def _scenarios(args) -> int:
               f"{len(r['manoeuvres'])} manoeuvre(s)")
         print(f"    requirement: {req}")
     return 0
+
+
+def _shown(q) -> str:
+    """A fault's parameter (:func:`_as_written`) in a line: ``position 2 deg (1 to 3)``."""
+    if "unit" not in q:
+        return f"{q['name']} {q['value']}"
+    unit = "" if q["unit"] == "1" else f" {q['unit']}"
+    value = f"{q['value']:g}" if isinstance(q["value"], float) else str(q["value"])
+    span = f" ({q['range'][0]:g} to {q['range'][1]:g})" if "range" in q else ""
+    return f"{q['name']} {value}{unit}{span}"
 
 
 def _onset(f) -> str:
