@@ -63,6 +63,30 @@ def test_plot_names_the_file_it_writes(tmp_path, capsys):
     assert (tmp_path / "noext.png").is_file() and out.strip().endswith(f"-> {tmp_path / 'noext.png'}")
 
 
+def test_plot_keeps_the_order_asked_for_and_its_title_clear_of_the_panels(tmp_path, capsys, monkeypatch):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    sim = tmp_path / "s.h5"
+    assert main(["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", str(sim), "--quiet"]) == 0
+    saved = []
+    save = Figure.savefig
+    monkeypatch.setattr(Figure, "savefig", lambda fig, *a, **k: (saved.append(fig), save(fig, *a, **k))[1])
+    asked = ["rcam.r", "fcl.ail_*_cmd", "act_ail_*.surface", "act_rud.surface", "rcam.phi", "rcam.beta", "rcam.p"]
+    assert main(["plot", str(sim), *asked, "-o", str(tmp_path / "p.png")]) == 0  # 13 panels
+    fig = saved[0]
+    shown = [ax.get_ylabel().split("\n")[0] for ax in fig.axes]
+    ailerons = ("li", "lo", "ri", "ro")
+    assert shown == ["rcam.r", *(f"fcl.ail_{a}_cmd" for a in ailerons), *(f"act_ail_{a}.surface" for a in ailerons),
+                     "act_rud.surface", "rcam.phi", "rcam.beta", "rcam.p"]
+    canvas = FigureCanvasAgg(fig)  # (closed by the command: drawn again, laid out as it was written)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    title, top = fig._suptitle.get_window_extent(renderer), fig.axes[0].get_window_extent(renderer)
+    assert title.y0 >= top.y1  # the title above the first panel (and its legend), not over it
+    assert fig._suptitle.get_text() == "sc_ail_li_solid_jam"
+
+
 def test_bench_skips_add_up(monkeypatch, capsys):
     """Two --skip options leave out what both name (argparse's extend), and a closed loop without JSBSim prints."""
     import fes.bench as bench

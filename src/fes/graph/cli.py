@@ -123,9 +123,10 @@ def _plot(args) -> int:
     if not patterns:
         raise UsageError("give at least one signal (block.port or a glob pattern); the files hold: "
                          + ", ".join(files[0].signal_names[:20]))
-    names = []
-    for f in files:
-        names.extend(n for n in _match_any(patterns, f.signal_names) if n not in names)
+    names = []  # pattern after pattern, so that the panels come in the order asked for
+    for p in patterns:
+        for f in files:
+            names.extend(n for n in f.signal_names if fnmatch.fnmatchcase(n, p) and n not in names)
     if not names:
         raise UsageError(f"no signal matches {' '.join(patterns)}; the files hold: " + ", ".join(files[0].signal_names))
     panels = []  # (signal, component index or None)
@@ -137,7 +138,9 @@ def _plot(args) -> int:
                 break
         comps = int(np.prod(shapes[n])) if shapes[n] else 0
         panels.extend([(n, None)] if comps == 0 else [(n, c) for c in range(comps)])
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.9 * len(panels) + 0.8), sharex=True, squeeze=False)
+    # the constrained layout keeps the title above the first panel and its legend
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.9 * len(panels) + 0.8), sharex=True, squeeze=False,
+                             layout="constrained")
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for fi, f in enumerate(files):
         colour = colours[fi % len(colours)]
@@ -167,8 +170,7 @@ def _plot(args) -> int:
                 labels.append(l)
     if handles:
         axes[0, 0].legend(handles, labels, fontsize=8, loc="best")
-    fig.suptitle(args.title or ", ".join(sorted({str(f.attrs.get("scenario")) for f in files})), fontsize=10)
-    fig.tight_layout()
+    fig.suptitle(args.title or ", ".join(dict.fromkeys(str(f.attrs.get("scenario")) for f in files)), fontsize=10)
     out = Path(args.output)
     if not out.suffix:  # matplotlib would write OUT.png: say so, and write what it says
         out = out.with_suffix(".png")
@@ -180,6 +182,3 @@ def _plot(args) -> int:
     print(f"{len(panels)} panel(s) -> {out}")
     return 0
 
-
-def _match_any(patterns, names):
-    return [n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)]
