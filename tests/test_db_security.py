@@ -169,6 +169,20 @@ def test_inputs_that_are_not_fesdb_xml(tmp_path, name, data, code, fragment):
     assert p.code == code and fragment in p.message, p
 
 
+def test_an_empty_file_and_a_nul_byte_are_placed(tmp_path):
+    """The problem's place: line 1 of an empty file, the line and column of the first NUL byte."""
+    empty = tmp_path / "empty.xml"
+    empty.write_bytes(b"")
+    (p,) = problems_of(empty)
+    assert (p.location.line, p.location.column) == (1, 1)
+    nul = tmp_path / "nul.xml"
+    nul.write_bytes(VALID.replace("Record types", "Record\x00types").encode())
+    lines = VALID.split("\n")
+    row = next(i for i, text in enumerate(lines) if "Record types" in text)
+    (p,) = problems_of(nul)
+    assert p.code == "binary" and (p.location.line, p.location.column) == (row + 1, lines[row].index(" types") + 1)
+
+
 def test_utf8_with_bom_is_fine(tmp_path):
     path = tmp_path / "bom.xml"
     path.write_bytes(b"\xef\xbb\xbf" + VALID.encode())

@@ -29,6 +29,8 @@ def register(subparsers) -> None:
         "exits 0 when valid; prints one 'file:line:col: message' line per problem and exits 2 otherwise.",
     )
     p.add_argument("paths", nargs="*", metavar="PATH", help="files or folders (searched for *.xml)")
+    p.add_argument("--db", action="append", default=[], metavar="PATH",
+                   help="a file or folder too, as the other commands take it (repeatable)")
     p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     p.set_defaults(func=cmd_validate)
 
@@ -43,7 +45,8 @@ def register(subparsers) -> None:
     show.set_defaults(func=cmd_show)
 
     d = sub.add_parser("diff", help="list what changed between two database versions")
-    d.add_argument("old", metavar="OLD", help="the old version: a database folder (or one file of a whole database)")
+    d.add_argument("old", metavar="OLD", help="the old version: a database folder, or a file that holds a whole "
+                   "database (its catalogue included)")
     d.add_argument("new", metavar="NEW", help="the new version, likewise")
     d.add_argument("--json", action="store_true", help="print the changes as JSON")
     d.add_argument("--exit-code", action="store_true", help="exit 1 when there are differences")
@@ -63,7 +66,7 @@ def cmd_validate(args) -> int:
     from ..graph.assemble import scenario_problems
 
     try:
-        database = _load(args.paths)
+        database = _load([*args.paths, *args.db])
         problems = scenario_problems(database)  # the scenarios as wholes, once every record holds
     except DatabaseError as exc:
         problems = exc.problems

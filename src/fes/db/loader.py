@@ -156,6 +156,7 @@ class _Builder:
         self.exprs: dict[str, tuple[SourceFile, etree._Element]] = {}  # qualified derived param -> element
         self.good_links: set[int] = set()  # parameter links whose target exists and agrees
         self.failed: set[str] = set()  # record.param already reported: its dependents stay quiet
+        self.said_no_catalogue = False  # an unknown type's message has said that no catalogue was loaded
 
     def add(self, location: Location, message: str, code: str = "invalid") -> None:
         self.problems.add(location, message, code)
@@ -181,8 +182,14 @@ class _Builder:
         if rt is None:
             self.unchecked_records.add(rid)
             if type_name not in self.unchecked_types and not self.lost_file:
-                self.add(src.location(r, "type"), f"unknown record type {type_name!r}"
-                         + suggest(type_name, self.db.types, "known types"), "type")
+                if self.db.types:
+                    hint = suggest(type_name, self.db.types, "known types")
+                else:  # the files name types, but none of them is a catalogue: say where the types are, once
+                    hint = "" if self.said_no_catalogue else (
+                        ": no catalogue was loaded (the record types are in the database's catalogue/ folder: "
+                        "give the database's folder, or its catalogue with the files)")
+                    self.said_no_catalogue = True
+                self.add(src.location(r, "type"), f"unknown record type {type_name!r}{hint}", "type")
             return None
         record = Record(rid, type_name, table, description=description(r), location=src.location(r))
         self.sizes[rid] = sizes = {}

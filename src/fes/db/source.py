@@ -128,8 +128,9 @@ def _decode(data: bytes) -> str:
     if data.startswith((b"\xff\xfe", b"\xfe\xff")) or data[:4] in (b"<\x00?\x00", b"\x00<\x00?"):
         raise _Refused("the file is UTF-16; FESDB files are UTF-8", 1, 1, "encoding")
     if b"\x00" in data:
-        line = data.count(b"\n", 0, data.index(b"\x00")) + 1
-        raise _Refused("binary file (it contains NUL bytes); expected FESDB XML text", line, 1, "binary")
+        at = data.index(b"\x00")
+        line, col = data.count(b"\n", 0, at) + 1, at - (data.rfind(b"\n", 0, at) + 1) + 1
+        raise _Refused("binary file (it contains NUL bytes); expected FESDB XML text", line, col, "binary")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -186,7 +187,8 @@ def read_source(path: Path, display: str | None = None) -> tuple[SourceFile | No
     if len(data) > MAX_FILE_BYTES:
         return refuse(f"file is larger than the limit of {MAX_FILE_BYTES} bytes", code="size")
     if not data.strip():
-        return refuse("file is empty; expected a FESDB document <fesdb xmlns=\"urn:fes:fesdb:1\" ...>", code="empty")
+        return refuse("file is empty; expected a FESDB document <fesdb xmlns=\"urn:fes:fesdb:1\" ...>", 1, 1,
+                      code="empty")
     try:
         text = _decode(data)
         _scan_prolog(text)
