@@ -35,6 +35,18 @@ def test_validate_shipped_database():
     assert re.fullmatch(r"fes validate: OK: \d+ files, \d+ tables, \d+ records, \d+ record types", lines[0])
 
 
+def test_a_file_without_its_catalogue_says_where_the_types_are(capsys):
+    """Data files alone (their record types in the database's catalogue, not loaded): every unknown type is
+    reported at its line, and the first says what is missing; with the catalogue (validate's --db, as the other
+    commands take it) the same files are valid."""
+    data = [str(GOOD / "plant.xml"), str(GOOD / "sensors.xml")]
+    assert main(["validate", *data]) == 2
+    lines = [line for line in capsys.readouterr().err.splitlines() if LINE.match(line)]
+    assert len(lines) > 1 and all("unknown record type" in line for line in lines)
+    assert "no catalogue was loaded" in lines[0] and not any("no catalogue" in line for line in lines[1:])
+    assert main(["validate", *data, "--db", str(GOOD / "catalogue.xml")]) == 0
+
+
 def test_validate_json_summary():
     run = fes("validate", GOOD, "--json")
     assert run.returncode == 0
