@@ -238,6 +238,22 @@ def test_per_run_streams_do_not_depend_on_the_batch():
         assert a[2, 0] == b[0, 0]
 
 
+@pytest.mark.parametrize("declared, message", [
+    ({"sample_time": "0.01"}, "sample_time must be a positive number of seconds, got '0.01'"),
+    ({"sample_time": True}, "sample_time must be a positive number of seconds, got True"),
+    ({"closed_loop": "no"}, "closed_loop must be True or False, got 'no'"),
+    ({"direct_feedthrough": 1}, "direct_feedthrough must be True or False, got 1"),
+    ({"settings": {"threshold": Setting("0.5", "deg")}}, "setting 'threshold' has default '0.5'; expected a number"),
+    ({"settings": {"gains": Setting([1.0, "2"], "1")}}, "setting 'gains' has default [1.0, '2']"),
+])
+def test_declarations_of_the_wrong_type_are_refused(declared, message):
+    """A value a design declares as text or a flag where a number is meant (or the reverse) is named, not read
+    as what Python would make of it ("no" is true, "0.01" is no number)."""
+    wrong = type("Wrong", (D.TrackingMonitor,), declared)
+    assert not declaration_problems(D.TrackingMonitor())
+    assert message in "\n".join(declaration_problems(wrong()))
+
+
 def test_declaration_problems_name_what_is_wrong():
     problems = "\n".join(declaration_problems(D.NoInputs()))
     assert "declares no inputs" in problems and "sample_time must be a positive" in problems

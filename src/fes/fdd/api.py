@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import numbers
 import re
 import time as _time
 from dataclasses import dataclass, field
@@ -292,6 +293,11 @@ def api_compatible(version: str) -> bool:
     return major == ours_major and minor <= ours_minor
 
 
+def _is_number(v) -> bool:
+    """A real number, as a declaration must give one: not a string, not a bool."""
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+
+
 def declaration_problems(design: Design) -> list[str]:
     """What is wrong with a design's declarations (empty when nothing is)."""
     out = []
@@ -303,12 +309,13 @@ def declaration_problems(design: Design) -> list[str]:
     if not api_compatible(str(getattr(design, "api_version", API_VERSION))):
         out.append(f"{who}: written for design API {design.api_version}, this FES has {API_VERSION} (a design "
                    f"for 1.x runs on 1.y with y >= x)")
-    try:
-        ts = float(design.sample_time)
-    except (TypeError, ValueError):
-        ts = float("nan")
+    ts = float(design.sample_time) if _is_number(design.sample_time) else math.nan  # not "0.01": a number
     if not (math.isfinite(ts) and ts > 0):
         out.append(f"{who}: sample_time must be a positive number of seconds, got {design.sample_time!r}")
+    for flag in ("closed_loop", "direct_feedthrough"):
+        value = getattr(design, flag)
+        if not isinstance(value, (bool, np.bool_)):  # "no" would be true
+            out.append(f"{who}: {flag} must be True or False, got {value!r}")
 
     def names(kind: str, values, pattern, required: bool) -> None:
         if isinstance(values, str) or not isinstance(values, Sequence):
@@ -363,6 +370,9 @@ def declaration_problems(design: Design) -> list[str]:
                 out.append(f"{who}: setting {k!r} must be a Setting(default, unit), got {s!r}")
             elif s.unit not in UNITS:
                 out.append(f"{who}: setting {k!r} has unit {s.unit!r}, which is not in the unit vocabulary")
+            elif s.default is not None and not all(map(_is_number, np.ravel(np.asarray(s.default, dtype=object)))):
+                out.append(f"{who}: setting {k!r} has default {s.default!r}; expected a number or numbers in "
+                           f"{s.unit}")
     if not isinstance(design.n_states, (int, np.integer)) or design.n_states < 0:
         out.append(f"{who}: n_states must be a non-negative integer")
     if design.evaluation not in EVALUATIONS:
