@@ -103,7 +103,9 @@ def test_module_and_file_specs():
     ("no_such_design", "no design named 'no_such_design'; registered designs:"),
     ("no_such_module_xyz:Cls", "cannot import module 'no_such_module_xyz'"),
     ("designs:Nope", "has no 'Nope'; designs in it: AlarmNotBinary"),
-    ("designs:np", "is <module 'numpy'"),
+    ("designs:np", "is a module, not a subclass of fes.fdd.Design"),
+    ("designs.py:Nope", "'designs.py:Nope': designs.py has no 'Nope'; designs in it: AlarmNotBinary"),
+    ("designs.py:np.ndarray", "is the class ndarray, not a subclass"),
     ("missing/file.py:Cls", "no such file"),
 ])
 def test_bad_specs_say_what_was_tried(spec, message):

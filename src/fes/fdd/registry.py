@@ -230,7 +230,8 @@ def _attribute(module, attr: str, spec: str):
         if not part or not hasattr(obj, part):
             names = sorted(n for n, v in vars(module).items() if isinstance(v, type) and issubclass(v, Design)
                            and v is not Design and v.__module__ == module.__name__)
-            raise UsageError(f"design {spec!r}: {module.__name__} has no {attr!r}"
+            where = spec.rpartition(":")[0] if module.__name__.startswith(FILE_MODULE_PREFIX) else module.__name__
+            raise UsageError(f"design {spec!r}: {where} has no {attr!r}"
                              + (f"; designs in it: {', '.join(names)}" if names else ""))
         obj = getattr(obj, part)
     return obj
@@ -240,7 +241,8 @@ def _checked(obj, spec: str) -> type[Design]:
     from .api import Design
 
     if not (isinstance(obj, type) and issubclass(obj, Design)):
-        raise UsageError(f"design {spec!r} is {obj!r}, not a subclass of fes.fdd.Design")
+        what = f"the class {obj.__qualname__}" if isinstance(obj, type) else f"a {type(obj).__name__}"
+        raise UsageError(f"design {spec!r} is {what}, not a subclass of fes.fdd.Design")
     return obj
 
 
