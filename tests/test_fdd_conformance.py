@@ -223,3 +223,19 @@ def test_cli_set_of_a_design_records_parameter_is_honoured(capsys):
     out = capsys.readouterr().out
     assert code == 0, out
     assert "sample time 0.04 s" in out
+
+
+def test_a_sample_time_no_scenario_can_run_fails(bus):
+    """A sample time that is no whole multiple of any scenario's base step (known from the database) fails its
+    own check before anything runs; a multiple of one of them passes it."""
+    from fes.db import load
+    from fes.fdd.conformance import base_steps
+
+    steps = base_steps(load())
+    assert float(load()["sc_base"]["base_step"]) in steps
+    odd = type("Odd", (D.TrackingMonitor,), {"sample_time": 1.5 * steps[0]})
+    report = check_design(Subject("Odd", odd, bus, base_steps=steps), n_runs=2, duration=1.0)
+    assert [(c.name, c.status) for c in report.checks][-1] == ("sample time", FAIL)
+    assert f"{1.5 * steps[0]:g} s is not a whole multiple" in report.render()
+    even = type("Even", (D.TrackingMonitor,), {"sample_time": 2 * steps[0]})
+    assert check_design(Subject("Even", even, bus, base_steps=steps), n_runs=2, duration=1.0).passed

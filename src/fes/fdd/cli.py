@@ -106,7 +106,7 @@ def _show(args) -> int:
 
 
 def _check(args) -> int:
-    from .conformance import alarm_vocabulary, check_design, traces_from_simulation
+    from .conformance import alarm_vocabulary, base_steps, check_design, traces_from_simulation
 
     if args.runs < 1:
         raise UsageError("--runs must be at least 1")
@@ -116,14 +116,16 @@ def _check(args) -> int:
     subject, record = _subject(args, db)
     if db is not None:
         words, targets = alarm_vocabulary(db)
-        subject = dataclasses.replace(subject, alarm_words=words, alarm_targets=targets)
+        subject = dataclasses.replace(subject, alarm_words=words, alarm_targets=targets, base_steps=base_steps(db))
     traces = None
     failures = None
     from .api import declaration_problems
 
     probe = subject.make()
     try:
-        _check_set(args.set, probe, set(db.types[record.type].parameters) if record is not None else set())
+        numeric = set() if record is None else {n for n, ps in db.types[record.type].parameters.items()
+                                                  if ps.kind != "text"}  # (not a record's authors, file, ...)
+        _check_set(args.set, probe, numeric)
         if declaration_problems(probe) or subject.bus.refusals(probe.name, subject.record_id, probe.inputs):
             pass  # nothing to simulate: the suite reports why
         elif args.replay:
@@ -179,7 +181,7 @@ def _subject(args, db):
     from .api import DesignBlock
     from .bus import BUS_TYPE, Bus, given_bus
     from .conformance import Subject, parse_set
-    from .registry import design_from_spec
+    from .registry import design_from_spec, design_record
 
     record: Record | None = db.records.get(args.design) if db is not None else None
     if record is not None and block_class(record.type) is not None and issubclass(block_class(record.type),
@@ -221,8 +223,10 @@ def _subject(args, db):
         raise UsageError("give --bus ID: the database has " + (
             f"{len(buses)} bus records ({', '.join(r.id for r in buses)})" if buses else "no bus record"))
     values, dims = parse_set(args.set)
+    # the block's name in messages: the class's, as a campaign's --design names it
+    block_name = design_record(spec, bus_rec.id).id
     return Subject(spec, lambda: design_from_spec(spec, base_dir=Path.cwd(), isolate=args.isolate),
-                   Bus.from_record(bus_rec), values, dims, DesignBlock, "design_under_check"), None
+                   Bus.from_record(bus_rec), values, dims, DesignBlock, block_name), None
 
 
 def _from_scenario(args, db, subject, record, probe):
@@ -235,7 +239,7 @@ def _from_scenario(args, db, subject, record, probe):
 
     if record is None:
         settings = {k: v for k, v in subject.params.items()}
-        record = design_record(subject.spec, subject.bus.id, record_id="design_under_check", settings=settings,
+        record = design_record(subject.spec, subject.bus.id, record_id=subject.record_id, settings=settings,
                                isolate=args.isolate)
         db.records[record.id] = record
     runs = []

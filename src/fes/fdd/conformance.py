@@ -180,6 +180,29 @@ class Subject:
     record_id: str = "design"
     alarm_words: frozenset[str] | None = None
     alarm_targets: frozenset[str] | None = None
+    #: the base steps (s) of the database's scenarios, where known: the design's sample time must be a whole
+    #: multiple of one of them to run in any
+    base_steps: tuple[float, ...] = ()
+
+
+def base_steps(db) -> tuple[float, ...]:
+    """The base steps (s) of the scenarios of ``db`` that are flown (those that resolve), smallest first."""
+    from ..graph.assemble import SCENARIO_TYPE, is_abstract, resolve_scenario
+
+    steps = set()
+    for r in db.of_type(SCENARIO_TYPE):
+        if r.type != SCENARIO_TYPE or is_abstract(r):
+            continue
+        try:
+            steps.add(resolve_scenario(db, r.id).base_step)
+        except (FesError, KeyError):  # a scenario that does not resolve is validate's to report
+            continue
+    return tuple(sorted(steps))
+
+
+def _whole_multiple(ts: float, h: float) -> bool:
+    k = round(ts / h)
+    return k >= 1 and abs(k * h - ts) <= 1e-9 * ts
 
 
 def alarm_vocabulary(db) -> tuple[frozenset[str], frozenset[str]]:
@@ -255,6 +278,11 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     report.add("declarations", PASS, f"{_n(len(design.inputs), 'input')}, {_n(n_res, 'residual')}, "
                f"{_n(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
                f"{_n(n_est, 'estimate')}, sample time {design.sample_time:g} s")
+    if subject.base_steps and not any(_whole_multiple(float(design.sample_time), h) for h in subject.base_steps):
+        steps = ", ".join(f"{h:g} s" for h in subject.base_steps)
+        report.add("sample time", FAIL, f"{design.sample_time:g} s is not a whole multiple of the base step of any "
+                   f"scenario in the database ({steps}): the design would run in none")
+        return report
     if subject.alarm_words is not None:
         _alarm_classes(report, design, subject.alarm_words, subject.alarm_targets)
     refusals = subject.bus.refusals(design.name, subject.record_id, design.inputs)
