@@ -167,7 +167,7 @@ def test_diff(tmp_path):
     assert "~ file sensors.xml revision: good-1 -> good-2" in lines
     assert "~ file plant.xml revision: good-1 -> good-2" in lines
     assert "- record cases (test.cases, table sensors)" in lines
-    assert "~ sensor.lag: 0.02 s -> 0.025 s" in lines
+    assert "~ sensor.lag: 20 ms (0.02 s) -> 25 ms (0.025 s)" in lines  # as written, then as compared
     assert any(line.startswith("~ sensor.noise uncertainty: lognormal(") for line in lines)
     assert not any("plant.xcg" in line for line in lines)
     assert fes("db", "diff", GOOD, new, "--exit-code").returncode == 1

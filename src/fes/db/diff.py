@@ -1,7 +1,7 @@
 """What changed between two versions of a database: files, record types, records, values, uncertainties, links.
 
-Values are compared in SI, so rewriting ``25 deg/s`` as ``0.436332 rad/s`` is no change; a file's
-revision string is reported when it changes.
+Values are compared in SI, so rewriting ``25 deg/s`` as ``0.436332 rad/s`` is no change (a changed value is
+shown in the unit its file wrote it in, then in SI); a file's revision string is reported when it changes.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import Database, Parameter, Record, RecordType
-from .units import SI_UNIT
+from .units import SI_UNIT, UNITS
 from .values import format_array
 
 
@@ -36,10 +36,16 @@ class Change:
 
 
 def _value_text(p: Parameter) -> str:
+    """The value as compared, in SI; first as the file wrote it where that is another unit (``2.5 deg
+    (0.0436 rad)``)."""
     if p.is_text:
         return repr(p.value)
     unit = SI_UNIT.get(p.dimension, "1")
-    return format_array(p.value) + ("" if unit == "1" else f" {unit}")
+    si = format_array(p.value) + ("" if unit == "1" else f" {unit}")
+    written = UNITS.get(p.unit)
+    if written is None or written.is_si or written.dimension != p.dimension:
+        return si
+    return f"{format_array(written.from_si(p.value))} {p.unit} ({si})"
 
 
 def _uncertainty_text(p: Parameter) -> str:
