@@ -76,6 +76,7 @@ def _record(**params):
     ({"grid": "plant.tau=3"}, "set sampling=\"grid\""),
     ({"sampling": "grid", "grid": "plant.tau"}, "DIMENSION=LEVELS"),
     ({"nominal": 2}, "nominal must be 0 or 1"),
+    ({"seed": 2.0**64}, "seed must be below 2**63"),
     ({"purpose": "fun"}, "purpose must be one of"),
 ])
 def test_bad_record_is_reported_at_its_line(params, message):

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..db.model import Database, Record
 from ..errors import Location, ProblemList, ProblemsError, UsageError
-from ..graph.assemble import abstract_problem
+from ..graph.assemble import MAX_SEED, abstract_problem
 
 CAMPAIGN_TYPE = "campaign"
 SAMPLING_METHODS = ("random", "lhs", "grid")
@@ -154,6 +154,9 @@ class CampaignSpec:
         for name, v, lo in (("samples", self.samples, 1), ("chunk_size", self.chunk_size, 1), ("seed", self.seed, 0)):
             if v < lo:
                 problems.add(self.location, f"{name} must be at least {lo}, got {v}")
+        if self.seed >= MAX_SEED:
+            problems.add(self.location, f"seed must be below 2**63 (kept with the results as a 64-bit integer), "
+                         f"got {self.seed}")
         if self.decimation is not None and self.decimation < 1:
             problems.add(self.location, f"decimation must be at least 1, got {self.decimation}")
         if not (np.isfinite(self.masking_time) and self.masking_time >= 0):

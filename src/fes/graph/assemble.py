@@ -29,6 +29,8 @@ from .block import Block, BlockContext, Params, block_class
 from .graph import Graph
 
 SCENARIO_TYPE = "scenario"
+#: seeds are stored with the results as 64-bit signed integers
+MAX_SEED = 2**63
 GROUP_TYPE = "group"
 
 
@@ -288,6 +290,8 @@ def assemble(
     """
     from ..db import sampling
 
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < MAX_SEED:
+        raise AssemblyError.single(f"the seed must be a whole number from 0 to {MAX_SEED - 1}, got {seed!r}")
     scenario = resolve_scenario(db, scenario_id)
     for rid in extra_members:
         for m in _expand_member(db, rid, scenario.location, []):
