@@ -24,6 +24,12 @@ def places(tmp_path):
     (["simulate", "sc_ail_li_solid_jam", "--runs", "2", "--seed", str(2**63), "-o", "{t}/x.h5"],
      f"the seed must be a whole number from 0 to {2**63 - 1}, got {2**63}"),
     (["simulate", "sc_ail_li_solid_jam", "--runs", "2", "--seed", "-1", "-o", "{t}/x.h5"], "got -1"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", "{t}/x.txt"], "give a name ending in .h5 or .hdf5"),
+    (["identify", "b747", "--method", "sls", "-o", "{t}/x.txt"], "give a name ending in .h5 or .hdf5"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "0.004", "-o", "{t}/x.h5"],
+     "--duration 0.004 s is shorter than the scenario's base step (0.01 s)"),
+    (["simulate", "sc_ail_li_solid_jam", "--duration", "1e9", "-o", "{t}/x.h5"], "more than this machine's"),
+    (["simulate", "sc_ail_li_solid_jam", "--runs", "100000000", "-o", "{t}/x.h5"], "fewer --runs"),
     (["linearise", "--tas", "80", "--altitude", "300", "--step", "0", "-o", "{t}/l.npz"], "above 0 and at most 0.1"),
     (["linearise", "--tas", "80", "--altitude", "300", "-o", "{t}/a_file/l.npz"], "cannot make its folder"),
     (["trim", "--tas", "80", "--altitude", "300", "--mass", "0"], "--mass must be positive"),
@@ -56,6 +62,22 @@ def test_a_file_system_refusal_is_one_line(tmp_path, capsys, monkeypatch):
     out = tmp_path / "x.h5"
     assert main(["simulate", "sc_ail_li_solid_jam", "--duration", "0.1", "-o", str(out), "--quiet"]) == 2
     assert capsys.readouterr().err.strip() == f"fes simulate: {out}: Permission denied"
+
+
+def test_simulate_says_when_it_rounds_the_duration_to_whole_steps(tmp_path, capsys):
+    import h5py
+
+    from fes.db import load
+    from fes.graph.assemble import resolve_scenario
+
+    h = resolve_scenario(load(), "sc_ail_li_solid_jam").base_step
+    out = tmp_path / "s.h5"
+    asked = 12.34 * h
+    assert main(["simulate", "sc_ail_li_solid_jam", "--duration", repr(asked), "-o", str(out)]) == 0
+    flown = round(asked / h) * h
+    assert f"x {flown:g} s ({asked:g} s rounded to whole {h:g} s steps)" in capsys.readouterr().out
+    with h5py.File(out) as f:
+        assert f.attrs["duration"] == flown
 
 
 def test_plot_names_the_file_it_writes(tmp_path, capsys):
@@ -105,3 +127,17 @@ def test_bench_skips_add_up(monkeypatch, capsys):
     assert main(["bench", "--runs", "2", "--duration", "1", "--skip", "jsbsim", "--skip", "memory"]) == 0
     assert seen["skip"] == ["jsbsim", "memory"]
     assert "JSBSim not flown" in capsys.readouterr().out
+
+
+def test_running_out_of_memory_is_a_message(tmp_path, capsys, monkeypatch):
+    """What the machine cannot hold despite the estimate (other programs' memory, a block's own arrays) ends in
+    one line and exit 2, not numpy's traceback."""
+    import fes.graph.engine
+
+    def too_big(self, *args, **kwargs):
+        raise MemoryError("Unable to allocate 9.82 TiB for an array with shape (1, 5000000001) and data type float32")
+
+    monkeypatch.setattr(fes.graph.engine.Engine, "run", too_big)
+    assert main(["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", str(tmp_path / "x.h5")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fes simulate: not enough memory (Unable to allocate 9.82 TiB") and "Traceback" not in err

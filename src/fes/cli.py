@@ -64,6 +64,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("fes: interrupted", file=sys.stderr)
         return 130
+    except MemoryError as exc:  # a request larger than the machine (numpy names the size it could not get)
+        print(f"fes {args.command}: not enough memory{f' ({exc})' if str(exc) else ''}: fewer runs, a shorter "
+              "flight or fewer logged signals", file=sys.stderr)
+        return 2
     except BrokenPipeError:  # output piped into head or similar
         return 0
     except OSError as exc:  # the file system's refusal (a folder where a file goes, a full disk, no permission)

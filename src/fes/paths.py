@@ -8,17 +8,25 @@ from pathlib import Path
 from .errors import UsageError
 
 
-def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bool = True) -> Path:
+#: the names an HDF5 file a command writes may have
+HDF5_SUFFIXES = (".h5", ".hdf5")
+
+
+def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bool = True,
+                suffixes: tuple[str, ...] = ()) -> Path:
     """``path`` as a file a command may write, its folder made where it is missing.
 
-    Refused (:class:`~fes.errors.UsageError`): a folder; a path whose folder cannot be made (a file stands
-    where a folder should, no permission); and a campaign's results file, which only ``fes campaign run
-    --resume`` completes and nothing else replaces (a replay or a simulation written over it would lose every
-    run). ``keep_results=False`` lets the campaign runner itself name one, to complete it.
+    Refused (:class:`~fes.errors.UsageError`): a folder; a name that does not end in one of ``suffixes``
+    (where given: the format the command writes); a path whose folder cannot be made (a file stands where a
+    folder should, no permission); and a campaign's results file, which only ``fes campaign run --resume``
+    completes and nothing else replaces (a replay or a simulation written over it would lose every run).
+    ``keep_results=False`` lets the campaign runner itself name one, to complete it.
     """
     p = Path(path)
     if p.is_dir():
         raise UsageError(f"{option} {path}: is a folder; give the name of a file")
+    if suffixes and p.suffix.lower() not in suffixes:
+        raise UsageError(f"{option} {path}: give a name ending in {' or '.join(suffixes)} (the format written)")
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

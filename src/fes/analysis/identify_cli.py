@@ -23,7 +23,7 @@ import numpy as np
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
-from ..paths import output_file
+from ..paths import HDF5_SUFFIXES, output_file
 
 CASE_TYPE = "identification.state_space"
 
@@ -139,7 +139,7 @@ def _identify(args) -> int:
     if args.output and args.method != "sls":
         raise UsageError("-o/--output writes the estimates' histories of --method sls")
     if args.output:
-        output_file(args.output)
+        output_file(args.output, suffixes=HDF5_SUFFIXES)
     db = load(args.db)
     case = find_case(db, args.case)
     flight = fly(db, case, args.scenario, args.duration)

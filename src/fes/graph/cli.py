@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import fnmatch
 import math
+import os
 import sys
 from pathlib import Path
 
 from ..db.cli import add_db_option
 from ..errors import AssemblyError, FesError, UsageError
-from ..paths import output_file
+from ..paths import HDF5_SUFFIXES, output_file
 
 
 def register(sub) -> None:
@@ -41,11 +42,11 @@ def _simulate(args) -> int:
     import numpy as np
 
     from ..db import load
-    from .assemble import abstract_problem, assemble
+    from .assemble import abstract_problem, assemble, resolve_scenario
     from .engine import Engine
     from .io import write_simulation
 
-    output_file(args.output)
+    output_file(args.output, suffixes=HDF5_SUFFIXES)
     db = load(args.db)
     runs = args.runs
     if runs is not None and runs < 1:
@@ -56,29 +57,57 @@ def _simulate(args) -> int:
     base = abstract_problem(db, args.scenario)
     if base is not None:  # a base may well assemble (what it leaves open has defaults), but is not a scenario
         raise AssemblyError([base])
-    asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
-    sc = asm.scenario
-    duration = sc.duration if args.duration is None else args.duration
-    if not (math.isfinite(duration) and duration > 0):
-        raise UsageError(f"duration must be a positive number of seconds, got {duration}")
-    outputs = [f"{b}.{p}" for b, blk in asm.graph.blocks.items() for p in blk.outputs]
+    sc = resolve_scenario(db, args.scenario)
+    asked = sc.duration if args.duration is None else args.duration
+    if not (math.isfinite(asked) and asked > 0):
+        raise UsageError(f"duration must be a positive number of seconds, got {asked}")
+    steps = round(asked / sc.base_step)  # what the engine flies: whole base steps
+    if steps < 1:
+        raise UsageError(f"--duration {asked:g} s is shorter than the scenario's base step ({sc.base_step:g} s)")
+    duration = steps * sc.base_step
+    decimation = args.decimation or sc.decimation
     patterns = args.log if args.log is not None else sc.log
-    log = _match(patterns, outputs) if patterns else []
+    n_log = steps // decimation + 1
+    _check_memory(runs or 1, n_log, len(patterns))  # at least a value per pattern: before sampling the runs
+    asm = assemble(db, args.scenario, runs or 1, seed=args.seed, unit_points=None if nominal else "random")
+    outputs = {f"{b}.{p}": blk.outputs[p] for b, blk in asm.graph.blocks.items() for p in blk.outputs}
+    log = _match(patterns, list(outputs)) if patterns else []
+    _check_memory(runs or 1, n_log, sum(int(np.prod(outputs[n].shape, dtype=int)) for n in log))
     engine = Engine(asm.graph)
     progress = None if args.quiet or not sys.stderr.isatty() else _progress_bar(engine)
-    result = engine.run(duration, log=log, decimation=args.decimation or sc.decimation, progress=progress)
-    units = {n: asm.graph.blocks[n.rsplit(".", 1)[0]].outputs[n.rsplit(".", 1)[1]].unit for n in log}
+    result = engine.run(duration, log=log, decimation=decimation, progress=progress)
+    units = {n: outputs[n].unit for n in log}
     path = write_simulation(
         args.output, result, scenario=sc.id, seed=args.seed, duration=duration,
-        decimation=args.decimation or sc.decimation, database_hash=db.content_hash, nominal=nominal,
+        decimation=decimation, database_hash=db.content_hash, nominal=nominal,
         units=units, parameters=asm.values,
     )
     n_div = int(np.count_nonzero(result.diverged))
     if not args.quiet:
         rate = result.n_runs * duration / max(result.wall_time, 1e-9)
-        print(f"{sc.id}: {result.n_runs} run(s) x {duration:g} s in {result.wall_time:.2f} s "
+        rounded = "" if math.isclose(duration, asked, rel_tol=1e-9) else \
+            f" ({asked:g} s rounded to whole {sc.base_step:g} s steps)"
+        print(f"{sc.id}: {result.n_runs} run(s) x {duration:g} s{rounded} in {result.wall_time:.2f} s "
               f"({rate:,.0f} flight-s/s), {len(log)} signals -> {path}" + (f"; {n_div} diverged" if n_div else ""))
     return 0
+
+
+#: what a run takes besides its logs, roughly (bytes): its parameters, states, signals and noise streams
+#: (fes bench's memory measurement: some 40 KB a run)
+_PER_RUN_BYTES = 40_000
+
+
+def _check_memory(runs: int, n_log: int, values_per_sample: int) -> None:
+    """Refuse a flight whose logs (float32) and runs would need more memory than the machine has at all."""
+    need = runs * (n_log * values_per_sample * 4 + _PER_RUN_BYTES)
+    try:
+        have = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):  # a platform without these: nothing to compare with
+        return
+    if need > have:
+        raise UsageError(f"{runs} run(s) of {n_log} logged samples of {values_per_sample} values would need some "
+                         f"{need / 1e9:,.3g} GB, more than this machine's {have / 1e9:,.3g} GB: fewer --runs, a "
+                         "shorter --duration, a larger --decimation or fewer --log signals")
 
 
 def _match(patterns, names) -> list[str]:
