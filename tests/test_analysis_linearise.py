@@ -144,6 +144,7 @@ def test_cli_writes_a_reduced_model(tmp_path, capsys):
     assert main(["linearise", "--tas", "80", "--altitude", "0", "--reduce", "lateral", "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "dutch_roll" in text and "5 states" in text
+    assert "short_period" not in text and "phugoid" not in text  # the lateral model's modes only
     back = lin.load(out)
     assert list(back.state_labels) == list(lin.LATERAL[0])
     assert main(["linearise", "--tas", "80", "--altitude", "0", "-o", str(tmp_path / "x.txt")]) == 2

@@ -159,8 +159,13 @@ def _linearise_command(args) -> int:
     lin.save(chosen, args.output, metadata=meta)
     print(f"{args.reduce} model of {args.aircraft} at {point['tas']:g} m/s, {point['altitude']:g} m: "
           f"{chosen.nstates} states, {chosen.ninputs} inputs, {chosen.noutputs} outputs -> {args.output}")
+    lateral = ("roll", "dutch_roll", "spiral", "lateral")
+    blocks = {"full": "u w q theta and v p r phi blocks", "longitudinal": "u w q theta block",
+              "lateral": "v p r phi block"}[args.reduce]
+    print(f"  rigid-body modes (eigenvalues of the model's {blocks}, without the position and engine states):")
     for name, mode in lin.modes(sys_full).items():
-        print(f"  {name:<16} {_format_eig(mode)}")
+        if args.reduce == "full" or (args.reduce == "lateral") == name.startswith(lateral):
+            print(f"  {name:<16} {_format_eig(mode)}")
     return 0
 
 
