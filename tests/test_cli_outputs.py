@@ -41,6 +41,10 @@ def places(tmp_path):
     (["check-design", "local_monitor", "--bus", "nosuch"], "no bus record 'nosuch' in the database; buses:"),
     (["check-design", "nosuch"], "no design named 'nosuch'"),
     (["bench", "--runs", "2", "--duration", "1", "--workers", "0"], "--workers must be at least 1"),
+    (["bench", "--runs", "2", "--duration", "1", "--memory-runs", "0"], "--memory-runs must be batch sizes"),
+    (["bench", "--runs", "2", "--duration", "1", "--sensor-rate", "-5"], "a whole number of base steps"),
+    (["bench", "--runs", "2", "--duration", "1", "--sensor-rate", "0"], "a whole number of base steps"),
+    (["bench", "--runs", "2", "--duration", "1", "--sensor-rate", "30"], "100 Hz divided by 1, 2, 3"),
 ])
 def test_refused_before_any_work(argv, message, places, capsys):
     before = sorted(p.name for p in places.iterdir())

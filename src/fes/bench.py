@@ -667,6 +667,15 @@ def _main(args) -> int:
         raise UsageError(f"--hand-duration must be > 0, not {args.hand_duration}")
     if args.rounds < 1:
         raise UsageError(f"--rounds must be >= 1, not {args.rounds}")
+    if any(n < 1 for n in args.memory_runs):
+        raise UsageError(f"--memory-runs must be batch sizes of at least 1, not {' '.join(map(str, args.memory_runs))}")
+    if args.sensor_rate is not None:
+        # a sensor's period is a whole number of the scenario's base steps (0.01 s: 100, 50, 33.3.., 25 Hz ...)
+        steps = BASE_STEP * args.sensor_rate
+        whole = math.isfinite(steps) and steps > 0 and abs(1.0 / steps - round(1.0 / steps)) < 1e-9
+        if not whole:
+            raise UsageError(f"--sensor-rate {args.sensor_rate:g}: the sensors' period must be a whole number of "
+                             f"base steps ({BASE_STEP:g} s): {1 / BASE_STEP:g} Hz divided by 1, 2, 3 ...")
     say = None if args.json else (lambda msg: print(msg, file=sys.stderr, flush=True))
     report = run(args.runs, args.duration, args.workers, args.hand_duration, args.memory_runs, args.skip, say,
                  args.sensor_rate, args.rounds, args.unlogged)
@@ -687,8 +696,8 @@ def _main(args) -> int:
             print(f"  nothing logged: {m['flight_seconds_per_second']:10,.0f} flight-s/s  ({ratio}logging took "
                   f"{100 * m['logging_share']:.0f} % of the logged flight)")
         elif kind == "closed_loop_sensor_rate":
-            ratio = f"{m['ratio']:.1f}x JSBSim" if "ratio" in m else ""
-            print(f"  sensors at {m['sensor_rate_hz']:g} Hz: {m['flight_seconds_per_second']:10,.0f} flight-s/s  ({ratio})")
+            ratio = f"  ({m['ratio']:.1f}x JSBSim)" if "ratio" in m else ""
+            print(f"  sensors at {m['sensor_rate_hz']:g} Hz: {m['flight_seconds_per_second']:10,.0f} flight-s/s{ratio}")
         elif kind == "hand_numpy":
             print(f"hand numpy   {m['n_runs']:5d} runs: {m['peer']['flight_seconds_per_second']:10,.0f} flight-s/s  "
                   f"(engine {m['ratio']:.2f}x; agree to {m['agreement']['max_relative_difference']:.1e})")
