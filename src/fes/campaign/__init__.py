@@ -3,9 +3,12 @@
 >>> from fes import db, campaign
 >>> summary = campaign.run_campaign(db.load(), "tuning", "results.h5", workers=2)
 >>> res = campaign.ResultsFile("results.h5")
->>> t, y = res.trace(12, "act_ail_li.position")
+>>> t, y = res.trace(12, "act_ail_li.surface")
 >>> campaign.replay_run("results.h5", 12).matches      # re-simulated bit for bit
 True
+
+(In a script, under ``if __name__ == "__main__":``: the local workers are processes that import it.
+``docs/python-api.md`` has the whole example, tested.)
 
 Modules: :mod:`~fes.campaign.spec` (campaign records), :mod:`~fes.campaign.sampling` (random, Latin hypercube,
 grid), :mod:`~fes.campaign.chunks` (run ids, cases, chunks), :mod:`~fes.campaign.executors` (serial, local

@@ -2,7 +2,7 @@
 
 >>> from fes import db
 >>> from fes.campaign import run_campaign
->>> summary = run_campaign(db.load(), "smoke", "results.h5", workers=2)
+>>> summary = run_campaign(db.load(), "tuning_jam_sweep", "results.h5", workers=2)
 
 Planning probes every scenario once (one nominal run, assembled, never simulated) with the campaign's designs,
 to find the design blocks (passive ones share a simulation; each closed-loop one gets its own), the sampling
