@@ -39,6 +39,12 @@ def test_cli_prints_the_check_value(capsys):
     assert p["residual"] < 1e-8 and "theta_deg" in p
 
 
+def test_cli_json_says_a_refusal_in_json(capsys):
+    assert main(["trim", "--tas", "20", "--altitude", "300", "--json"]) == 2
+    out = json.loads(capsys.readouterr().out)
+    assert out["ok"] is False and "outside the validity envelope" in out["reason"] and out["aircraft"] == "rcam"
+
+
 POINTS = [  # tas, altitude, mass, xcg, gamma (deg), turn rate (deg/s)
     (70.0, 0.0, 100e3, 0.15, 0.0, 0.0),
     (110.0, 3000.0, 150e3, 0.31, 0.0, 0.0),

@@ -72,7 +72,7 @@ def _aircraft(db, record_id: str):
         raise UsageError(f"no aircraft record {record_id!r} in the database; aircraft: {known}")
     record = db[record_id]
     if record.type != "aircraft.rcam":
-        raise UsageError(f"record {record_id!r} is a {record.type!r}; trim knows aircraft.rcam records")
+        raise UsageError(f"record {record_id!r} is of type {record.type!r}; trim knows aircraft.rcam records")
     return RcamConstants.from_record(record)
 
 
@@ -115,7 +115,14 @@ def _do_trim(args):
 
 
 def _trim_command(args) -> int:
-    _, _, result = _do_trim(args)
+    try:
+        _, _, result = _do_trim(args)
+    except UsageError as exc:
+        if not args.json:
+            raise
+        # what a trim refused is JSON too, with the fields of a point's answer that say so (exit 2 as ever)
+        print(json.dumps({"ok": False, "reason": str(exc), "aircraft": args.aircraft}, indent=2))
+        return 2
     point = result.point(0)
     point["aircraft"] = args.aircraft
     if args.json:
