@@ -42,7 +42,8 @@ def test_cli_prints_the_check_value(capsys):
 def test_cli_json_says_a_refusal_in_json(capsys):
     assert main(["trim", "--tas", "20", "--altitude", "300", "--json"]) == 2
     out = json.loads(capsys.readouterr().out)
-    assert out["ok"] is False and "outside the validity envelope" in out["reason"] and out["aircraft"] == "rcam"
+    assert out["ok"] is False and out["reason"] == "envelope_tas" and out["aircraft"] == "rcam"
+    assert "outside the validity envelope" in out["message"]
 
 
 POINTS = [  # tas, altitude, mass, xcg, gamma (deg), turn rate (deg/s)

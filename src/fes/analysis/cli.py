@@ -76,7 +76,7 @@ def _aircraft(db, record_id: str):
     return RcamConstants.from_record(record)
 
 
-def _do_trim(args):
+def _do_trim(args, on_failure: str = "raise"):
     from ..aircraft import atmosphere
     from ..db import load
     from .trim import trim_batch
@@ -110,24 +110,21 @@ def _do_trim(args):
     else:
         gamma = float(np.deg2rad(args.gamma))
     turn = float(np.deg2rad(args.turn_rate))
-    result = trim_batch(c, tas, args.altitude, gamma=gamma, turn_rate=turn, lateral=args.lateral)
+    result = trim_batch(c, tas, args.altitude, gamma=gamma, turn_rate=turn, lateral=args.lateral,
+                        on_failure=on_failure)
     return db, c, result
 
 
 def _trim_command(args) -> int:
-    try:
-        _, _, result = _do_trim(args)
-    except UsageError as exc:
-        if not args.json:
-            raise
-        # what a trim refused is JSON too, with the fields of a point's answer that say so (exit 2 as ever)
-        print(json.dumps({"ok": False, "reason": str(exc), "aircraft": args.aircraft}, indent=2))
-        return 2
+    # with --json, a point without a trim is an answer too: ok false, its reason code and message (exit 2)
+    _, _, result = _do_trim(args, on_failure="report" if args.json else "raise")
     point = result.point(0)
     point["aircraft"] = args.aircraft
     if args.json:
+        if not point["ok"]:
+            point["message"] = str(result.message[0])
         print(json.dumps(point, indent=2))
-        return 0
+        return 0 if point["ok"] else 2
     rows = [
         ("true airspeed", f"{point['tas']:.3f} m/s (CAS {point['cas']:.3f} m/s, Mach {point['mach']:.4f})"),
         ("altitude", f"{point['altitude']:.1f} m"),
