@@ -156,11 +156,55 @@ def test_interrupted_campaign_resumes_to_the_same_results(serial, tmp_path):
         run(spec("toy_mc", samples=5), out, resume=True)
     with pytest.raises(UsageError, match="exists; pass --resume"):
         run("toy_mc", out)
+    assert st["driver_pid"] is None  # interrupted: nothing runs it
     summary = run("toy_mc", out, resume=True)
     assert summary.chunks_resumed == 3 and summary.chunks_run == 1
     assert not parts_dir(out).exists()
     assert_same_results(serial, out)
     assert status_summary(out)["complete"]
+
+
+def test_resuming_into_the_results_of_another_campaign_names_it(serial, tmp_path, capsys):
+    """A complete results file of other settings given to --resume is refused naming the campaign it holds and
+    left as it was; a --resume that finds nothing to resume says so and runs the whole campaign."""
+    import hashlib
+
+    from campaign_support import CLI_DB
+    from fes.cli import main
+
+    out = tmp_path / "other.h5"
+    run("toy_mc", out)
+    digest = hashlib.sha256(out.read_bytes()).hexdigest()
+    with pytest.raises(UsageError, match=r"other settings.*\(campaign 'toy_mc'\); choose another name"):
+        run(spec("toy_mc", samples=5), out, resume=True)
+    assert hashlib.sha256(out.read_bytes()).hexdigest() == digest
+    fresh = tmp_path / "fresh.h5"
+    assert main(["campaign", "run", "toy_mc", *CLI_DB, "-o", str(fresh), "--resume", "--serial", "--quiet"]) == 0
+    assert f"nothing to resume at {fresh}" in capsys.readouterr().err
+    assert_same_results(serial, fresh)
+
+
+def test_a_second_driver_of_the_same_campaign_is_refused(serial, tmp_path):
+    """While a driver runs a campaign (here this process, holding its file), another fes campaign run on the
+    same results is refused before it plans (it would take the first's writes in progress for strays, or merge
+    under it), and status says the campaign is running, not interrupted; nothing of the first is touched."""
+    import os
+
+    from fes.campaign.store import driving
+
+    out = tmp_path / "held.h5"
+    with pytest.raises(KeyboardInterrupt):
+        run("toy_mc", out, executor=_Interrupting(2))
+    before = sorted(p.name for p in parts_dir(out).iterdir())
+    with driving(out):
+        with pytest.raises(UsageError, match=f"another fes campaign run is running this campaign .process {os.getpid()}"):
+            run("toy_mc", out, resume=True)
+        assert status_summary(out)["driver_pid"] == os.getpid()
+        assert sorted(p.name for p in parts_dir(out).iterdir()) == before
+    assert status_summary(out)["driver_pid"] is None  # let go with the driver
+    run("toy_mc", out, resume=True)
+    assert_same_results(serial, out)
+    assert not any(p.name.endswith(".lock") for p in tmp_path.iterdir())
 
 
 def test_workers_run_with_blas_threads_pinned_to_one(tmp_path, monkeypatch):

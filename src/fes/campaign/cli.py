@@ -102,6 +102,9 @@ def _run(args) -> int:
         spec = CampaignSpec.from_db(db, args.campaign)
         campaign = dataclasses.replace(spec, designs=designs_from_arguments(
             db, args.design or [], bus=args.bus, like=spec.designs, compare=args.compare))
+    if args.resume and not Path(args.output).exists() and not parts_dir(args.output).exists():
+        print(f"fes campaign run: nothing to resume at {args.output} (no results, no parts folder): running the "
+              "whole campaign", file=sys.stderr)  # (a mistyped -o would otherwise go unnoticed)
     executor = make_executor(workers=args.workers, scheduler=args.scheduler, dask_local=args.dask_local,
                              serial=args.serial, max_attempts=attempts)
     try:
@@ -186,6 +189,10 @@ def _status(args) -> int:
     if s["complete"]:
         print(f"{s['file']}: campaign {s['campaign']}, complete: {s['n_runs']} runs in {s['n_chunks']} chunks "
               f"({counts})")
+    elif s["driver_pid"] is not None:  # a driver holds it: running, not interrupted
+        pid = f" (process {s['driver_pid']})" if s["driver_pid"] else ""
+        print(f"{s['file']}: campaign {s['campaign']}, running{pid}: {s['chunks_done']} of {s['n_chunks']} chunks "
+              f"done ({counts})")
     else:
         print(f"{s['file']}: campaign {s['campaign']}, in progress: {s['chunks_done']} of {s['n_chunks']} chunks "
               f"done ({counts}); complete it with (adding any --design it was started with):\n  {s['resume']}")

@@ -165,6 +165,8 @@ def _process_main(conn) -> None:
             conn.send(("result", run_task(payload.db, task)))
     except KeyboardInterrupt:  # Ctrl-C reaches the whole process group: the driver says so, once, and keeps
         return  # the chunks finished so far; a worker's traceback would only repeat it
+    except (BrokenPipeError, ConnectionResetError):  # the driver has gone (stopped, or interrupted again while
+        return  # it let its workers go): there is no one to send the chunk to, and its shard is not written
 
 
 @dataclass

@@ -34,7 +34,7 @@ from . import sampling as csampling
 from .chunks import Group, Layout, layout
 from .executors import Executor, WorkerPayload, make_executor
 from .spec import CampaignError, CampaignSpec, record_to_dict
-from .store import FORMAT, PartsFolder, ShardInfo, merge, parts_dir, write_shard
+from .store import FORMAT, PartsFolder, ShardInfo, driving, merge, parts_dir, write_shard
 from .worker import ChunkTask, design_info, import_plugins, is_design, sampled_ids
 
 #: packages whose versions a results file records
@@ -376,6 +376,12 @@ def run_campaign(
     plugins = tuple(str(p) for p in plugins)
     import_plugins(plugins)
     spec = campaign if isinstance(campaign, CampaignSpec) else CampaignSpec.from_db(db, campaign)
+    with driving(output):  # one driver a campaign: a second one is refused, not let loose on the same shards
+        return _drive(db, spec, output, executor, workers, resume, progress, plugins, db_paths, max_attempts, t0)
+
+
+def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_paths, max_attempts, t0):
+    """:func:`run_campaign`'s work, this process holding the campaign's file."""
     folder = PartsFolder(parts_dir(output))
     if not resume and (output.exists() or folder.path.exists()):
         what = output if output.exists() else folder.path
@@ -455,8 +461,11 @@ def _complete_output(output: Path, plan: Plan) -> dict[str, int]:
             if f.attrs.get("format") != FORMAT:
                 raise UsageError(f"{output} exists and is not a FES results file; remove it or choose another name")
             if f.attrs.get("fingerprint") != plan.fingerprint:
+                held = f.attrs.get("campaign")
                 raise UsageError(f"{output} holds the results of a campaign with other settings, another "
-                                 "database or other versions of its designs; remove it or choose another name")
+                                 "database or other versions of its designs"
+                                 + (f" (campaign {held!r})" if held is not None else "")
+                                 + "; choose another name (or remove it, if those results are no longer wanted)")
             st = read_table(f["runs"])["status"]
     except OSError as exc:
         raise UsageError(f"{output} exists but cannot be read ({exc}); remove it") from None

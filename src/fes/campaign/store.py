@@ -18,6 +18,7 @@ layout of both is documented in ``docs/results-format.md``; h5py (or pandas) rea
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
@@ -29,7 +30,7 @@ from typing import Iterable
 import h5py
 import numpy as np
 
-from ..errors import FesError
+from ..errors import FesError, UsageError
 from .worker import TRACE_DEFLATE, ChunkResult
 
 FORMAT = "fes-results"
@@ -217,6 +218,69 @@ def read_shard_header(path: Path) -> dict | None:
 
 
 # -- the parts folder -------------------------------------------------------------------------------------
+
+
+def _lock_path(output: Path) -> Path:
+    return output.parent / f".{output.name}.lock"
+
+
+@contextlib.contextmanager
+def driving(output: str | os.PathLike):
+    """Hold the campaign of results file ``output`` for this process while it runs it: a second driver of the
+    same file (which would remove the first's writes in progress as strays, or merge under it) is refused.
+
+    The lock is the operating system's (``flock`` on a hidden file beside ``output``, holding the driver's
+    process id), so it goes with the process however that ends; where there is no ``flock`` (Windows), nothing
+    is held.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    path = _lock_path(Path(output))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            other = driver_pid(output)
+            raise UsageError(f"{output}: another fes campaign run is running this campaign"
+                             + (f" (process {other})" if other else "") + "; wait for it, or stop it and "
+                             "complete the campaign with --resume") from None
+        os.ftruncate(fd, 0)
+        os.write(fd, str(os.getpid()).encode())
+        try:
+            yield
+        finally:
+            path.unlink(missing_ok=True)  # (still held: a driver that opened it meanwhile is refused)
+    finally:
+        os.close(fd)
+
+
+def driver_pid(output: str | os.PathLike) -> int | None:
+    """The process id of the driver running the campaign of ``output`` now (0 where it has not written it yet),
+    or None where none holds it."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        return None
+    path = _lock_path(Path(output))
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return None
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except OSError:  # held: read who holds it
+            text = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+            return int(text) if text.isdigit() else 0  # (0: a driver whose id is not written yet)
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        return None
+    finally:
+        os.close(fd)
 
 
 class PartsFolder:
@@ -621,7 +685,8 @@ def status_summary(path: str | os.PathLike) -> dict:
     return {"file": str(path), "campaign": plan["campaign"]["id"], "complete": False, "n_runs": int(plan["n_runs"]),
             "n_chunks": int(plan["n_chunks"]), "chunks_done": len(done),
             "counts": {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))},
-            "failed_examples": _examples(runs), "resume": _resume_command(plan, path)}
+            "failed_examples": _examples(runs), "resume": _resume_command(plan, path),
+            "driver_pid": driver_pid(path)}
 
 
 def _resume_command(plan: dict, path: Path) -> str:
