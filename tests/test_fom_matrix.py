@@ -120,3 +120,18 @@ def test_a_scenario_drawing_one_of_two_faults_addresses_per_run(tmp_path):
     st = a.document["designs"][0]["scenarios"]["mix"]
     assert (st["missed_detections"]["k"], st["missed_detections"]["n"]) == (0, 2)
     assert st["cells"]["missed detections"]["status"] == MET
+
+
+def test_detection_time_without_a_bound_says_what_was_not_detected(tmp_path):
+    """With no detection_time of its own, the cell follows the detections in the window: its note names the
+    runs not detected where it is not met (the times shown are those of the detected runs)."""
+    jam = scenario("jam_x", N, members=[fault("f", target="act_x", onset=10.0)],
+                   requirements=[requirement("req_jam", detection_window=5.0)])
+    ev = [e for r in range(N) for e in pulse(r, 11.0, design=0)]  # "fast": every run within the window
+    ev += [e for r in range(2) for e in pulse(r, 12.0, design=1)]  # "slow": two runs of four
+    path = write_results(tmp_path / "r.h5", [jam], DESIGNS[:2], ev)
+    doc = assess(path).document
+    fast, slow = (_cells(doc, "jam_x", d) for d in ("fast", "slow"))
+    assert fast["detection time"]["status"] == MET and fast["detection time"]["note"] == "within the window"
+    assert slow["detection time"]["status"] == NOT_MET
+    assert slow["detection time"]["note"] == f"{N - 2} run(s) not detected within the window"

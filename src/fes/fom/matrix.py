@@ -59,7 +59,10 @@ def matrix_row(stats: dict, req, applicable: bool, design: dict) -> dict[str, di
     else:
         bound = req.detection_time
         ok = (dt["max"] <= bound) if bound is not None else md["k"] <= req.missed_detections
-        what = f"max <= {bound:g} s" if bound is not None else "within the window"
+        if bound is not None:
+            what = f"max <= {bound:g} s"
+        else:  # no bound of its own: met with the detections in the window (the times are of those detected)
+            what = "within the window" if ok else f"{md['k']} run(s) not detected within the window"
         cells["detection time"] = _cell(MET if ok else NOT_MET, f"mean {dt['mean']:.3g} s, max {dt['max']:.3g} s", what)
     iso = stats["isolation"]
     isolates = iso is not None
