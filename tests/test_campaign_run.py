@@ -156,7 +156,15 @@ def test_interrupted_campaign_resumes_to_the_same_results(serial, tmp_path):
         run(spec("toy_mc", samples=5), out, resume=True)
     with pytest.raises(UsageError, match="exists; pass --resume"):
         run("toy_mc", out)
-    assert st["driver_pid"] is None  # interrupted: nothing runs it
+    assert st["driver_pid"] is None and st["damaged_chunks"] == []  # interrupted: nothing runs it
+    shard = sorted(parts_dir(out).glob("chunk-*.h5"))[0]
+    good = shard.read_bytes()
+    shard.write_bytes(good[:5000])  # a damaged shard is not done (its runs pending), and is named
+    damaged = status_summary(out)
+    assert damaged["damaged_chunks"] == [int(shard.stem.split("-")[1])] and damaged["chunks_done"] == 2
+    lost = st["counts"]["ok"] - damaged["counts"]["ok"]
+    assert lost > 0 and damaged["counts"]["pending"] == st["counts"]["pending"] + lost
+    shard.write_bytes(good)
     summary = run("toy_mc", out, resume=True)
     assert summary.chunks_resumed == 3 and summary.chunks_run == 1
     assert not parts_dir(out).exists()

@@ -186,6 +186,9 @@ def _status(args) -> int:
         print(json.dumps(s, indent=1))
         return 0
     counts = ", ".join(f"{v} {k}" for k, v in s["counts"].items())
+    if s.get("damaged_chunks"):
+        print(f"{s['file']}: the shards of chunk(s) {', '.join(map(str, s['damaged_chunks']))} cannot be read; "
+              "--resume runs them again", file=sys.stderr)
     if s["complete"]:
         print(f"{s['file']}: campaign {s['campaign']}, complete: {s['n_runs']} runs in {s['n_chunks']} chunks "
               f"({counts})")

@@ -672,21 +672,25 @@ def status_summary(path: str | os.PathLike) -> dict:
         if m and int(m.group(1)) not in done and read_shard_header(p) is not None:
             done[int(m.group(1))] = {"file": p.name}
     runs = _runs_skeleton(plan)
+    damaged = []
     for chunk in sorted(done):
         p = folder.shard(chunk)
         try:
             with h5py.File(p, "r") as f:
                 t = read_table(f["runs"])
-        except OSError:
+        except (OSError, KeyError):  # damaged (or gone since): not done; --resume runs it again
+            damaged.append(chunk)
             continue
         runs["status"][t["run"]] = t["status"]
         runs["error"][t["run"]] = t["error"]
+    for chunk in damaged:
+        del done[chunk]
     st = runs["status"]
     return {"file": str(path), "campaign": plan["campaign"]["id"], "complete": False, "n_runs": int(plan["n_runs"]),
             "n_chunks": int(plan["n_chunks"]), "chunks_done": len(done),
             "counts": {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))},
             "failed_examples": _examples(runs), "resume": _resume_command(plan, path),
-            "driver_pid": driver_pid(path)}
+            "driver_pid": driver_pid(path), "damaged_chunks": damaged}
 
 
 def _resume_command(plan: dict, path: Path) -> str:
