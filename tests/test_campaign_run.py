@@ -272,6 +272,38 @@ def test_two_campaigns_on_one_scheduler_keep_their_own_databases(serial, tmp_pat
     assert_same_results(serial, out)
 
 
+def test_a_campaign_left_without_workers_says_so_and_goes_on_when_one_joins(serial, tmp_path, capsys):
+    """Every worker gone after the first chunk: the driver says that it waits (it would be silent otherwise),
+    and that a worker is back; the campaign then completes to the same results."""
+    pytest.importorskip("distributed", reason="Dask is the optional extra fes[dask]")
+    import time
+
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
+
+        class Deserted(DaskExecutor):
+            WATCH_S = 0.1
+
+            def map(self, tasks):
+                results = super().map(tasks)
+                yield next(results)
+                cluster.scale(0)
+                deadline = time.monotonic() + 60
+                while self._joined() and time.monotonic() < deadline:
+                    time.sleep(0.1)
+                time.sleep(1.0)  # some looks of the watch with no worker
+                cluster.scale(1)
+                yield from results
+
+        out = tmp_path / "deserted.h5"
+        run("toy_mc", out, executor=Deserted(scheduler=cluster.scheduler_address))
+    err = capsys.readouterr().err
+    assert f"no worker is left on the Dask scheduler at {cluster.scheduler_address}" in err
+    assert "1 worker(s) on the Dask scheduler" in err and err.count("no worker is left") == 1
+    assert_same_results(serial, out)
+
+
 def test_a_lost_scheduler_stops_the_campaign_with_its_chunks_kept(serial, tmp_path):
     """The scheduler gone after the first chunk: a ClusterError (exit 1 on the command line) and no log line of
     Dask's client besides, no chunk recorded as failed, and --resume on another cluster completes the campaign

@@ -364,6 +364,8 @@ class DaskExecutor(Executor):
     """
 
     name = "dask"
+    #: how often (s) the driver looks for workers while a campaign waits on them (it says when none is left)
+    WATCH_S = 5.0
 
     def __init__(self, scheduler: str | None = None, local_workers: int | None = None, max_attempts: int = 3):
         if (scheduler is None) == (local_workers is None):
@@ -448,7 +450,6 @@ class DaskExecutor(Executor):
         from distributed import as_completed
 
         from ._dask import run_chunk
-        from .worker import ChunkResult
 
         source = iter(tasks)
         futures = {}
@@ -469,6 +470,34 @@ class DaskExecutor(Executor):
 
         pending = as_completed()
         submit(window())
+        stop = threading.Event()
+        watch = threading.Thread(target=self._watch_workers, args=(stop,), daemon=True, name="fes-dask-workers")
+        watch.start()
+        try:
+            yield from self._results(pending, futures, submit, window)
+        finally:
+            stop.set()
+            watch.join(timeout=1.0)
+
+    def _watch_workers(self, stop: threading.Event) -> None:
+        """Say on standard error when the scheduler has no worker left (the campaign waits for one, silent
+        otherwise), and when one has joined again."""
+        alone = False
+        while not stop.wait(self.WATCH_S):
+            try:
+                n = len(self._joined())
+            except Exception:  # noqa: BLE001 - a lost scheduler: the campaign's own loop says so
+                return
+            if (n == 0) != alone:
+                alone = n == 0
+                where = self.scheduler or "the local cluster"
+                print(f"fes: no worker is left on the Dask scheduler at {where}; the campaign goes on when one "
+                      "joins (Ctrl-C stops it, the finished chunks kept)" if alone else
+                      f"fes: {n} worker(s) on the Dask scheduler at {where} again", file=sys.stderr, flush=True)
+
+    def _results(self, pending, futures, submit, window) -> Iterator:
+        from .worker import ChunkResult
+
         for fut in pending:
             task = futures.pop(fut.key)
             try:
