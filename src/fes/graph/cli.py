@@ -64,7 +64,8 @@ def _simulate(args) -> int:
     steps = round(asked / sc.base_step)  # what the engine flies: whole base steps
     if steps < 1:
         raise UsageError(f"--duration {asked:g} s is shorter than the scenario's base step ({sc.base_step:g} s)")
-    duration = steps * sc.base_step
+    flown = steps * sc.base_step
+    duration = asked if math.isclose(flown, asked, rel_tol=1e-9) else flown  # (the number as given, if whole)
     decimation = args.decimation or sc.decimation
     patterns = args.log if args.log is not None else sc.log
     n_log = steps // decimation + 1
@@ -85,8 +86,7 @@ def _simulate(args) -> int:
     n_div = int(np.count_nonzero(result.diverged))
     if not args.quiet:
         rate = result.n_runs * duration / max(result.wall_time, 1e-9)
-        rounded = "" if math.isclose(duration, asked, rel_tol=1e-9) else \
-            f" ({asked:g} s rounded to whole {sc.base_step:g} s steps)"
+        rounded = "" if duration == asked else f" ({asked:g} s rounded to whole {sc.base_step:g} s steps)"
         print(f"{sc.id}: {result.n_runs} run(s) x {duration:g} s{rounded} in {result.wall_time:.2f} s "
               f"({rate:,.0f} flight-s/s), {len(log)} signals -> {path}" + (f"; {n_div} diverged" if n_div else ""))
     return 0

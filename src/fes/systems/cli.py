@@ -6,9 +6,8 @@ import json
 
 import numpy as np
 
-from ..db import units
 from ..db.cli import add_db_option
-from ..db.units import SI_UNIT
+from ..db.units import SI_UNIT, UNITS
 from ..errors import UsageError
 from ..graph.assemble import is_abstract
 
@@ -104,8 +103,8 @@ def _as_written(p) -> dict:
     uncertainty, the range its draws take, in the same unit."""
     if p.is_text:
         return {"name": p.name, "value": p.value}
-    u = units.UNITS.get(p.unit)
-    shown = (lambda v: u.from_si(v)) if u is not None else (lambda v: np.asarray(v, dtype=float))
+    u = UNITS.get(p.unit)
+    shown = u.from_si if u is not None else (lambda v: np.asarray(v, dtype=float))
     value = shown(p.value)
     out = {"name": p.name, "value": float(value) if np.size(value) == 1 else np.asarray(value).tolist(),
            "unit": p.unit if u is not None else SI_UNIT.get(p.dimension, "1")}
