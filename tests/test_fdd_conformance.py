@@ -116,6 +116,16 @@ def test_cli_checks_a_statespace_record(capsys):
     assert "check-design: d_ss 1 (record d_ss)" in out
 
 
+def test_cli_set_of_an_unknown_name_suggests_numeric_parameters_only(capsys):
+    """A state-space record's --set may name its type's numeric parameters (sample_time), not its text ones
+    (authors, file): a near miss of a text one is not offered."""
+    code = main(["check-design", "d_ss", *db_args(), "--set", "authorz=1"])
+    err = capsys.readouterr().err
+    assert code == 2 and "has no setting 'authorz'" in err and "authors" not in err
+    code = main(["check-design", "d_ss", *db_args(), "--set", "sample_tim=0.02"])
+    assert code == 2 and "did you mean 'sample_time'" in capsys.readouterr().err
+
+
 def test_cli_set_overrides_and_is_checked(capsys):
     code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--duration", "1",
                  "--set", "confirmation_time=2 deg"])
