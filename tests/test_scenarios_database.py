@@ -315,3 +315,23 @@ def test_validate_refuses_a_fault_that_would_begin_after_the_flight(tmp_path, ca
     # the same fault beginning within the flight for some of its draws is a scenario to fly
     faults.write_text(late.replace('low="70"', f'low="{duration - 5:g}"', 1), encoding="utf-8")
     assert main(["validate", str(root)]) == 0
+
+
+def test_validate_refuses_a_flight_condition_outside_the_aircraft_s_envelope(tmp_path, capsys):
+    """A scenario's initial trim at an airspeed the aircraft's envelope excludes is refused by fes validate at
+    the initial record, as fes simulate would refuse it, before anything is flown."""
+    import shutil
+
+    root = tmp_path / "fesdb"
+    shutil.copytree(shipped_database_dir(), root)
+    scenarios = root / "scenarios.xml"
+    text = scenarios.read_text(encoding="utf-8")
+    start = text.index('<record id="trim_fes_fast"')
+    fast = '<parameter name="tas" value="100" unit="m/s"/>'
+    at = text.index(fast, start)
+    scenarios.write_text(text[:at] + fast.replace('"100"', '"300"') + text[at + len(fast):], encoding="utf-8")
+    line = text[:start].count("\n") + 1
+    assert main(["validate", str(root)]) == 2
+    err = capsys.readouterr().err
+    assert f"scenarios.xml:{line}:" in err and "true airspeed 300 m/s" in err and "outside the validity envelope" in err
+    assert main(["simulate", "sc_elev_ofc_solid", "--db", str(root), "-o", str(tmp_path / "x.h5")]) == 2

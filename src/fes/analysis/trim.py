@@ -528,7 +528,7 @@ def _initial_trim(record, db, values, members, n_runs):
 def _register() -> None:
     from ..graph.assemble import register_initialiser
 
-    register_initialiser("initial.trim")(_initial_trim)
+    register_initialiser("initial.trim", validate=True)(_initial_trim)  # one nominal trim: milliseconds
 
 
 _register()

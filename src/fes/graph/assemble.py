@@ -89,32 +89,41 @@ class Assembly:
 
 Initialiser = Callable[..., Mapping[str, np.ndarray]]
 _INITIALISERS: dict[str, Initialiser] = {}
+#: the initialisers cheap enough to run on every scenario's nominal values when a database is validated
+_VALIDATED: set[str] = set()
 
 
-def register_initialiser(type_name: str):
+def register_initialiser(type_name: str, *, validate: bool = False):
     """Decorator: ``f(record, db, values, members, n_runs) -> {"record.port": per-run array}``.
 
     ``values`` holds the sampled per-run parameters ("record.param" -> (n_runs, *shape)), so each run is
     initialised (trimmed) for its own mass, CG and speed. A prefix ``"initial.trim"`` also matches
-    ``"initial.trim.rcam"``.
+    ``"initial.trim.rcam"``. With ``validate``, :func:`scenario_problems` (``fes validate``) runs it on each
+    scenario's nominal values (``values`` empty, one run), so that an initial condition it refuses (a flight
+    condition outside the aircraft's envelope, no trim) is reported before anything is flown.
     """
 
     def deco(f: Initialiser) -> Initialiser:
         _INITIALISERS[type_name] = f
+        if validate:
+            _VALIDATED.add(type_name)
         return f
 
     return deco
 
 
-def initialiser_for(type_name: str) -> Initialiser | None:
+def initialiser_for(type_name: str, *, validated: bool = False) -> Initialiser | None:
+    """The initialiser of records of ``type_name`` (or of its nearest prefix); with ``validated``, only one
+    registered to run when a database is validated."""
     from .block import _load_builtin_and_plugins
 
     _load_builtin_and_plugins()  # initialisers live beside the blocks they start
     parts = type_name.split(".")
     for i in range(len(parts), 0, -1):
-        f = _INITIALISERS.get(".".join(parts[:i]))
+        name = ".".join(parts[:i])
+        f = _INITIALISERS.get(name)
         if f is not None:
-            return f
+            return f if not validated or name in _VALIDATED else None
     return None
 
 
@@ -200,9 +209,12 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
 
 def scenario_problems(db: Database) -> list[Problem]:
     """What makes a scenario of ``db`` (every one to fly) wrong as a whole, beyond its records' own checks: an
-    ``extends`` chain or a group that does not resolve, and a fault whose onset, every value its draws may
-    take, falls at or after the end of the flight (its runs would fly fault-free)."""
+    ``extends`` chain or a group that does not resolve; an initial condition its initialiser refuses at the
+    nominal values (those registered with ``validate``: a trim outside the aircraft's envelope, or with none);
+    and a fault whose onset, every value its draws may take, falls at or after the end of the flight (its runs
+    would fly fault-free)."""
     problems: list[Problem] = []
+    initialised: set[str] = set()  # initial records already checked (scenarios share them)
     for record in db.of_type(SCENARIO_TYPE):
         if record.type != SCENARIO_TYPE or is_abstract(record):
             continue
@@ -211,6 +223,16 @@ def scenario_problems(db: Database) -> list[Problem]:
         except AssemblyError as exc:
             problems.extend(exc.problems)
             continue
+        initial = db.records.get(sc.initial) if sc.initial else None
+        if initial is not None and initial.id not in initialised:
+            initialised.add(initial.id)
+            start = initialiser_for(initial.type, validated=True)
+            try:
+                if start is not None:
+                    start(initial, db, {}, sc.members, 1)
+            except FesError as exc:
+                where = exc.location if getattr(exc, "location", None) else initial.location
+                problems.append(Problem(where, f"scenario {record.id!r}: {exc.message}", "initial"))
         if "duration" not in sc.parameters:
             continue
         for rid in sc.members:
