@@ -9,9 +9,9 @@ import pytest
 from fes.cli import main
 from fes.db import load, shipped_database_dir
 from fes.fdd.bus import Bus, check_against_graph
-from fes.graph.assemble import assemble, resolve_scenario
+from fes.graph.assemble import assemble, is_abstract, resolve_scenario, scenario_ids
 from fes.graph.engine import Engine
-from fes.systems.cli import describe_scenario, is_abstract, scenario_ids
+from fes.systems.cli import describe_scenario
 
 DEG = np.pi / 180.0
 SHIPPED = Path(shipped_database_dir())

@@ -13,7 +13,7 @@ from fes.analysis.trim import trim
 from fes.db import load, shipped_database_dir
 from fes.graph.assemble import assemble
 from fes.graph.engine import Engine
-from fes.systems.cli import scenario_ids
+from fes.graph.assemble import scenario_ids
 from fes.systems.control_laws import GainSchedule
 
 DEG = np.pi / 180.0

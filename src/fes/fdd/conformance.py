@@ -187,14 +187,12 @@ class Subject:
 
 def base_steps(db) -> tuple[float, ...]:
     """The base steps (s) of the scenarios of ``db`` that are flown (those that resolve), smallest first."""
-    from ..graph.assemble import SCENARIO_TYPE, is_abstract, resolve_scenario
+    from ..graph.assemble import resolve_scenario, scenario_ids
 
     steps = set()
-    for r in db.of_type(SCENARIO_TYPE):
-        if r.type != SCENARIO_TYPE or is_abstract(r):
-            continue
+    for sid in scenario_ids(db):
         try:
-            steps.add(resolve_scenario(db, r.id).base_step)
+            steps.add(resolve_scenario(db, sid).base_step)
         except (FesError, KeyError):  # a scenario that does not resolve is validate's to report
             continue
     return tuple(sorted(steps))

@@ -136,6 +136,11 @@ def is_abstract(record: Record) -> bool:
     return p is not None and float(np.asarray(p.value)) > 0.5
 
 
+def scenario_ids(db: Database) -> list[str]:
+    """The scenarios to fly, in file order: every ``scenario`` record that is not a base."""
+    return [r.id for r in db.of_type(SCENARIO_TYPE) if r.type == SCENARIO_TYPE and not is_abstract(r)]
+
+
 def abstract_problem(db: Database, scenario_id: str) -> Problem | None:
     """Why ``scenario_id`` is not one to fly where it is abstract, naming the scenarios to fly that extend it
     (through other bases too); None where it is not (or is not a scenario)."""
@@ -157,7 +162,7 @@ def abstract_problem(db: Database, scenario_id: str) -> Problem | None:
 def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
     """The scenario ``scenario_id`` with ``extends`` chains and ``group`` members expanded."""
     if scenario_id not in db:
-        known = ", ".join(sorted(r.id for r in db.of_type(SCENARIO_TYPE) if not is_abstract(r))) or "(none)"
+        known = ", ".join(sorted(scenario_ids(db))) or "(none)"
         raise AssemblyError.single(f"no scenario {scenario_id!r} in the database; scenarios: {known}")
     record = db[scenario_id]
     if record.type != SCENARIO_TYPE:
@@ -215,11 +220,10 @@ def scenario_problems(db: Database) -> list[Problem]:
     would fly fault-free)."""
     problems: list[Problem] = []
     initialised: set[str] = set()  # initial records already checked (scenarios share them)
-    for record in db.of_type(SCENARIO_TYPE):
-        if record.type != SCENARIO_TYPE or is_abstract(record):
-            continue
+    for sid in scenario_ids(db):
+        record = db[sid]
         try:
-            sc = resolve_scenario(db, record.id)
+            sc = resolve_scenario(db, sid)
         except AssemblyError as exc:
             problems.extend(exc.problems)
             continue

@@ -9,7 +9,7 @@ import numpy as np
 from ..db.cli import add_db_option
 from ..db.units import SI_UNIT, UNITS
 from ..errors import UsageError
-from ..graph.assemble import is_abstract
+from ..graph.assemble import scenario_ids
 
 _DEG = 180.0 / np.pi
 
@@ -23,11 +23,6 @@ def register(sub) -> None:
     add_db_option(p)
     p.add_argument("--json", action="store_true", help="print the list as JSON")
     p.set_defaults(func=_scenarios)
-
-
-def scenario_ids(db) -> list[str]:
-    """The scenarios to run, in file order: every ``scenario`` record that is not a base."""
-    return [r.id for r in db.of_type("scenario") if r.type == "scenario" and not is_abstract(r)]
 
 
 def describe_scenario(db, scenario_id: str) -> dict:
