@@ -30,6 +30,11 @@ from typing import Iterable
 import h5py
 import numpy as np
 
+try:  # the drivers' lock (POSIX); elsewhere a campaign's file is not held
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX
+    fcntl = None
+
 from ..errors import FesError, UsageError
 from .worker import TRACE_DEFLATE, ChunkResult
 
@@ -233,9 +238,7 @@ def driving(output: str | os.PathLike):
     process id), so it goes with the process however that ends; where there is no ``flock`` (Windows), nothing
     is held.
     """
-    try:
-        import fcntl
-    except ImportError:  # pragma: no cover - not POSIX
+    if fcntl is None:  # pragma: no cover - not POSIX
         yield
         return
     path = _lock_path(Path(output))
@@ -262,9 +265,7 @@ def driving(output: str | os.PathLike):
 def driver_pid(output: str | os.PathLike) -> int | None:
     """The process id of the driver running the campaign of ``output`` now (0 where it has not written it yet),
     or None where none holds it."""
-    try:
-        import fcntl
-    except ImportError:  # pragma: no cover - not POSIX
+    if fcntl is None:  # pragma: no cover - not POSIX
         return None
     path = _lock_path(Path(output))
     try:
