@@ -96,6 +96,24 @@ def test_user_mistakes_exit_2_with_a_message(argv, message, results, tmp_path, c
     assert results.read_bytes() == before
 
 
+@pytest.mark.parametrize("address, message", [
+    ("tcp://host:99999", "port 99999 is not between 1 and 65535"),
+    ("tcp://host:0", "port 0 is not between 1 and 65535"),
+    ("tcp://host:abc", "'host:abc' is not HOST:PORT with a whole port number"),
+    ("tcp://:8786", "no host"),
+    ("htp://host:8786", "unknown scheme 'htp'"),
+])
+def test_a_scheduler_address_that_cannot_be_is_refused_before_connecting(address, message, tmp_path, capsys):
+    """Said at once: a port out of range is not a scheduler that is slow to answer (the client would wait for
+    its timeout, then say it could not connect)."""
+    pytest.importorskip("distributed")
+    argv = ["campaign", "run", "toy_lhs", "-o", str(tmp_path / "x.h5"), "--scheduler", address, *CLI_DB]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and "expected SCHEME://HOST:PORT" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
 def test_a_damaged_results_file_is_refused_without_a_traceback(results, tmp_path, capsys):
     """A results file damaged inside (not only cut short) gives a message and exit 2 wherever it is read."""
     damaged = tmp_path / "damaged.h5"

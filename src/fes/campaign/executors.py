@@ -374,6 +374,10 @@ class DaskExecutor(Executor):
             import distributed  # noqa: F401
         except ImportError:
             raise UsageError("Dask is not installed; install it with: pip install 'fes[dask]'") from None
+        if scheduler is not None:
+            problem = address_problem(scheduler)
+            if problem:
+                raise UsageError(f"--scheduler {scheduler}: {problem}")
         self.scheduler = scheduler
         self.local_workers = local_workers
         self.max_attempts = max(1, int(max_attempts))
@@ -537,6 +541,33 @@ class DaskExecutor(Executor):
 
             logging.getLogger("distributed.client").setLevel(self._client_log_level)
             self._client_log_level = None
+
+
+def address_problem(address: str) -> str | None:
+    """What is wrong with a Dask scheduler address (``tcp://HOST:PORT``, or ``tls://``...), or None: told at
+    once, where a connection to a port that cannot exist would wait for its timeout."""
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+    from distributed.comm.registry import backends
+
+    expected = "expected SCHEME://HOST:PORT, such as tcp://scheduler.example.org:8786"
+    try:
+        scheme, location = parse_address(address)
+    except ValueError as exc:
+        return f"{exc}; {expected}"
+    if scheme not in backends:
+        return f"unknown scheme {scheme!r} (Dask knows {', '.join(sorted(backends))}); {expected}"
+    if scheme not in ("tcp", "tls", "ws", "wss"):
+        return None
+    try:
+        host, port = parse_host_port(location)
+    except ValueError:
+        return f"{location!r} is not HOST:PORT with a whole port number; {expected}"
+    if not host:
+        return f"no host; {expected}"
+    if not 1 <= port <= 65535:
+        return f"port {port} is not between 1 and 65535; {expected}"
+    return None
 
 
 def make_executor(workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None,
