@@ -172,6 +172,35 @@ def test_interrupted_campaign_resumes_to_the_same_results(serial, tmp_path):
     assert status_summary(out)["complete"]
 
 
+def test_a_damaged_plan_is_written_again_and_the_finished_chunks_kept(serial, tmp_path, capsys):
+    """plan.json damaged (or gone) while the shards are whole: status says how to go on, --resume writes the plan
+    again from the campaign, keeps the chunks its shards hold and gives the same results; shards of another
+    campaign's are not taken for this one's."""
+    from fes.errors import FesError
+
+    out = tmp_path / "replanned.h5"
+    with pytest.raises(KeyboardInterrupt):
+        run("toy_mc", out, executor=_Interrupting(3))
+    plan = parts_dir(out) / "plan.json"
+    plan.write_text(plan.read_text()[:200])
+    with pytest.raises(FesError, match=r"plan.json: cannot be read .*`fes campaign run toy_mc -o .*replanned.h5 "
+                                       r"--resume`.*keeps the finished chunks"):
+        status_summary(out)
+    other = tmp_path / "other.h5"
+    with pytest.raises(KeyboardInterrupt):
+        run(spec("toy_mc", samples=5), other, executor=_Interrupting(1))
+    (parts_dir(other) / "plan.json").unlink()
+    with pytest.raises(UsageError, match=r"holds 1 shard\(s\) of another campaign"):
+        run("toy_mc", other, resume=True)
+    assert len(list(parts_dir(other).glob("chunk-*.h5"))) == 1  # left as it was
+    capsys.readouterr()
+    summary = run("toy_mc", out, resume=True)
+    assert "could not be read; written again from campaign 'toy_mc', whose 3 finished chunk(s) are kept" in \
+        capsys.readouterr().err
+    assert summary.chunks_resumed == 3 and summary.chunks_run == 1
+    assert_same_results(serial, out)
+
+
 def test_resuming_into_the_results_of_another_campaign_names_it(serial, tmp_path, capsys):
     """A complete results file of other settings given to --resume is refused naming the campaign it holds and
     left as it was; a --resume that finds nothing to resume says so and runs the whole campaign."""

@@ -400,14 +400,26 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
         plan = plan_campaign(db, spec)
         lay = plan.layout
         expected = {c.index: c.n_runs for c in lay.chunks}
-        if folder.exists():
-            old = folder.plan()
+        old = folder.plan_or_none() if folder.path.is_dir() else None
+        if old is not None:
             if old.get("fingerprint") != plan.fingerprint:
                 raise UsageError(f"{folder.path} holds a campaign run with other settings, another database or "
                                  f"other versions of its designs (campaign {old.get('campaign', {}).get('id')!r}); "
                                  "remove it to start afresh")
             plan_json = old
             done = folder.finished(plan.fingerprint, expected)
+        elif folder.path.is_dir():
+            # The plan is missing or damaged, but the shards name the campaign they belong to (its fingerprint):
+            # the plan is written again from this one, and its shards are kept, if none is of another.
+            foreign = folder.foreign_shards(plan.fingerprint)
+            if foreign:
+                raise UsageError(f"{folder.plan_path} cannot be read, and {folder.path} holds {len(foreign)} "
+                                 f"shard(s) of another campaign ({foreign[0]} ...); remove it to start afresh")
+            plan_json = plan.to_json(provenance(db, executor, plugins, db_paths))
+            folder.create(plan_json)
+            done = folder.finished(plan.fingerprint, expected)
+            print(f"fes campaign: {folder.plan_path} could not be read; written again from campaign "
+                  f"{spec.id!r}, whose {len(done)} finished chunk(s) are kept", file=sys.stderr)
         else:
             plan_json = plan.to_json(provenance(db, executor, plugins, db_paths))
             folder.create(plan_json)

@@ -308,9 +308,35 @@ class PartsFolder:
 
     def plan(self) -> dict:
         try:
-            return json.loads(self.plan_path.read_text(encoding="utf-8"))
+            return self._read_plan()
         except (OSError, ValueError) as exc:
-            raise FesError(f"{self.plan_path}: cannot be read ({exc}); remove {self.path} to start afresh") from None
+            campaign = self.manifest().get("campaign", "CAMPAIGN")
+            output = self.path.with_name(self.path.name.removesuffix(".parts"))
+            raise FesError(f"{self.plan_path}: cannot be read ({exc}); `fes campaign run {campaign} -o {output} "
+                           "--resume`, with the databases it was started with, writes it again and keeps the "
+                           f"finished chunks (or remove {self.path} to start afresh)") from None
+
+    def _read_plan(self) -> dict:
+        plan = json.loads(self.plan_path.read_text(encoding="utf-8"))
+        if not isinstance(plan, dict) or not isinstance(plan.get("fingerprint"), str):
+            raise ValueError("not a campaign's plan")
+        return plan
+
+    def plan_or_none(self) -> dict | None:
+        """The plan, or None where it is missing or cannot be read (the shards may still be good)."""
+        try:
+            return self._read_plan()
+        except (OSError, ValueError):
+            return None
+
+    def foreign_shards(self, fingerprint: str) -> list[str]:
+        """The shards that are readable but of another campaign than ``fingerprint``'s."""
+        names = []
+        for p in sorted(self.path.glob("chunk-*.h5")):
+            head = read_shard_header(p)
+            if _SHARD.match(p.name) and head is not None and head.get("fingerprint") != fingerprint:
+                names.append(p.name)
+        return names
 
     def manifest(self) -> dict:
         try:
@@ -663,7 +689,7 @@ def status_summary(path: str | os.PathLike) -> dict:
                 "n_chunks": int(len(res.timings["chunk"])), "chunks_done": int(len(res.timings["chunk"])),
                 "counts": {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))},
                 "failed_examples": _examples(res.runs)}
-    if not folder.exists():
+    if not folder.path.is_dir():
         raise FesError(f"{path}: neither a results file nor a campaign in progress ({folder.path} is missing)")
     plan = folder.plan()
     done = {int(k): v for k, v in folder.manifest().get("chunks", {}).items()}
