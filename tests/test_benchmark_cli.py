@@ -48,6 +48,12 @@ def test_benchmark_says_which_designs_failed_and_does_not_rank_them_clean(tmp_pa
     failed = {e["design"]: e["failed_runs"] for e in board}
     assert failed["det"] == 0 and failed["det_fail"] > 0 and failed["det_nan"] > 0
     assert not any(e["clean"] for e in board[1:])
+    # --strict (for a script): the report all the same, exit 1
+    assert main(["benchmark", *campaign_support.CLI_DB, "--serial", "--campaign", "toy_faults", "-o", str(out),
+                 "--strict"]) == 1
+    assert ("fes benchmark: --strict: 4 run(s) diverged; design det_fail failed in 9 run(s); design det_nan failed "
+            "in 1 run(s)") in capsys.readouterr().err
+    assert (out / "report.html").is_file()
 
 
 def test_a_refused_benchmark_leaves_no_empty_folder(tmp_path, capsys):

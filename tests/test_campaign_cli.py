@@ -48,6 +48,13 @@ def test_run_names_the_designs_that_failed(capsys, tmp_path):
     assert ("fes campaign run: design det_fail failed in 9 of its 9 runs (not scored); the first: design 'det_fail' "
             "failed") in err
     assert "design det_nan failed in 1 of its 9 runs" in err and "design det failed" not in err
+    # --strict: the same results, exit 1 (here the complete file taken again), saying why
+    assert main(["campaign", "run", "toy_faults", "-o", str(tmp_path / "f.h5"), "--serial", "--resume", "--quiet",
+                 "--strict", *CLI_DB]) == 1
+    assert capsys.readouterr().err == ("fes campaign run: --strict: 4 run(s) diverged; design det_fail failed in 9 "
+                                       "run(s); design det_nan failed in 1 run(s)\n")
+    assert main(["campaign", "run", "toy_lhs", "-o", str(tmp_path / "ok.h5"), "--serial", "--quiet", "--strict",
+                 *CLI_DB]) == 0
 
 
 def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):

@@ -47,6 +47,7 @@ def default_campaign(db) -> tuple[str, str]:
 
 
 def register(sub) -> None:
+    from .campaign.cli import add_strict_option
     from .fdd.registry import add_design_arguments
 
     p = sub.add_parser("benchmark", help="run the assessment campaign, score the designs, write the report",
@@ -69,11 +70,12 @@ def register(sub) -> None:
     p.add_argument("--plugin", action="append", default=[], metavar="MODULE|FILE.py",
                    help="import this module or file first (designs or blocks that are not installed; repeatable)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    add_strict_option(p)
     p.set_defaults(func=_benchmark)
 
 
 def _benchmark(args) -> int:
-    from .campaign.cli import absolute_paths_for_scheduler, stopped
+    from .campaign.cli import absolute_paths_for_scheduler, stopped, strict_exit
     from .campaign.executors import ClusterError, make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
@@ -144,4 +146,5 @@ def _benchmark(args) -> int:
                       + (f", {best['failed_runs']} failed run(s)" if best.get("failed_runs") else ""))
             print(f"best design: {best['design']} ({record}), {len(board)} design(s) ranked; "
                   f"{time.perf_counter() - t0:.0f} s in all; open {files.html}")
-    return 0
+    res = a.results
+    return strict_exit("fes benchmark", args, res.runs, res.designs, res.run_designs)

@@ -44,6 +44,7 @@ def register(sub) -> None:
                    help="tries of a chunk whose worker dies before it is recorded as failed (default 3; on a "
                         "Dask scheduler, its own allowed-failures setting)")
     r.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
+    add_strict_option(r)
     add_design_arguments(r)
     add_db_option(r)
     _plugin_option(r)
@@ -114,11 +115,28 @@ def _run(args) -> int:
     except (KeyboardInterrupt, ClusterError) as exc:
         return stopped("fes campaign run", exc, parts_dir(args.output),
                        "complete the campaign with the same command and --resume")
+    res = ResultsFile(summary.output)
     if not args.quiet:
         print(summary.line())
-        res = ResultsFile(summary.output)
         for line in design_failure_lines(res.designs, res.run_designs):
             print(f"fes campaign run: {line}", file=sys.stderr)
+    return strict_exit("fes campaign run", args, res.runs, res.designs, res.run_designs)
+
+
+def add_strict_option(p) -> None:
+    p.add_argument("--strict", action="store_true",
+                   help="exit 1 when a run did not fly to the end or a design failed in any run (the results are "
+                        "written all the same): for scripts that must not pass a broken design")
+
+
+def strict_exit(command: str, args, runs: dict, designs: dict, run_designs: dict) -> int:
+    """The exit code after a campaign: 1 under ``--strict`` where it had failures (said on stderr), else 0."""
+    from .store import strict_failures
+
+    failures = strict_failures(runs, designs, run_designs) if args.strict else None
+    if failures:
+        print(f"{command}: --strict: {failures}", file=sys.stderr)
+        return 1
     return 0
 
 

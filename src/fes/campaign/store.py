@@ -754,6 +754,15 @@ def design_failure_lines(designs: dict, run_designs: dict) -> list[str]:
             for name, failed, runs, first in failed_designs(designs, run_designs)]
 
 
+def strict_failures(runs: dict, designs: dict, run_designs: dict) -> str | None:
+    """What ``--strict`` fails on (exit 1), or None: runs that did not fly to the end (diverged, or their chunk
+    failed), and designs that failed in any of their runs."""
+    status = runs["status"]
+    parts = [f"{np.count_nonzero(status == s)} run(s) {s}" for s in sorted(set(status.tolist()) - {"ok"})]
+    parts += [f"design {name} failed in {failed} run(s)" for name, failed, _, _ in failed_designs(designs, run_designs)]
+    return "; ".join(parts) or None
+
+
 def _examples(runs: dict, limit: int = 5) -> list[dict]:
     bad = np.flatnonzero((runs["status"] != "ok") & (runs["status"] != "pending"))
     return [{"run": int(runs["run"][i]), "scenario": str(runs["scenario"][i]), "status": str(runs["status"][i]),
