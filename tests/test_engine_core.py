@@ -286,6 +286,9 @@ def test_logging_decimation_and_unknown_signal():
 
     with pytest.raises(FesError, match="cannot log 'clk.x'"):
         Engine(g).run(1.0, log=["clk.x"])
+    for duration in (float("nan"), float("inf"), -1.0):  # the engine's message, not int()'s ValueError
+        with pytest.raises(FesError, match="duration must be a non-negative number of seconds"):
+            Engine(g).run(duration, log=["clk.t"])
 
 
 @pytest.mark.parametrize("kernel_mode", ["numba", "numpy"])

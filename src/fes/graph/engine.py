@@ -247,9 +247,9 @@ class Engine:
         progress:
             Called as ``progress(k, n_steps)`` every few hundred steps.
         """
-        n_steps = int(round(duration / self.h))
-        if n_steps < 0 or not np.isfinite(duration):
+        if not np.isfinite(duration) or duration < 0:  # (before the count of steps, which NaN would not give)
             raise FesError(f"duration must be a non-negative number of seconds, got {duration!r}")
+        n_steps = int(round(duration / self.h))
         decimation = max(1, int(decimation))
         log = list(dict.fromkeys(log))
         for name in log:
