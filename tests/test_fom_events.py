@@ -310,3 +310,15 @@ def test_a_requirement_without_a_masking_time_takes_the_campaign_s(tmp_path):
     sc["requirements"][0]["parameters"]["masking_time"] = stored
     a = assess(write_results(tmp_path / "m.h5", [sc], [design("mon")], masking_time=100.0))
     assert list(a.context.t_mask) == [100.0, 100.0]
+
+
+def test_a_requirement_s_zeros_leave_out_a_window_but_are_values_of_masking_and_excitation():
+    """As the catalogue says: 0 leaves a kind of window or a bound out, while a masking time or an excitation
+    threshold of 0 is the value itself (no masking; any movement of the command excites), not the default."""
+    from fes.fom.requirements import DEFAULT, from_record
+
+    zeros = {name: {"value": 0.0} for name in ("detection_window", "detection_time", "masking_time",
+                                               "excitation_threshold")}
+    req = from_record({"id": "r", "parameters": zeros})
+    assert req.detection_window is None and req.detection_time is None
+    assert req.masking_time == 0.0 and req.excitation_threshold == 0.0 != DEFAULT.excitation_threshold

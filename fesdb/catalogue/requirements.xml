@@ -44,7 +44,8 @@
       </parameter>
       <parameter name="excitation_threshold" dimension="angle" default="0.001745" min="0">
         <description>How far the faulty surface's command must move after the onset for a run to count as
-          excited (a jam where the surface already is under a steady command shows nothing); 0.1 deg.</description>
+          excited (a jam where the surface already is under a steady command shows nothing); 0.1 deg; 0: any
+          movement.</description>
       </parameter>
       <parameter name="disturbance" dimension="dimensionless" default="0" min="0" max="1">
         <description>1: the scenario flies through a disturbance with healthy actuators and sensors (DIST); a

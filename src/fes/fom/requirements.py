@@ -158,7 +158,9 @@ def from_record(record: dict) -> Requirement:
         if name == "masking_time" and (params.get(name) or {}).get("origin") == "default":
             continue  # the record gives none: the campaign's masking time applies
         v = real(name)
-        if v is not None and np.isfinite(v) and (v > 0 or name == "masking_time"):
+        # 0 leaves a window or a bound out (the catalogue's "none of this kind"); a masking time or an
+        # excitation threshold of 0 is a value (no masking; any movement of the command excites)
+        if v is not None and np.isfinite(v) and (v > 0 or name in ("masking_time", "excitation_threshold")):
             kw[name] = v
     for name in _COUNT:
         v = real(name)
