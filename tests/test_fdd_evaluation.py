@@ -125,3 +125,14 @@ def test_parameters_per_run_per_channel_or_both(shape):
     expected = np.broadcast_to(thr[:, None] if thr.ndim == 1 else thr, (3, 2))
     np.testing.assert_array_equal(rule.step(expected + 1e-9), np.ones((3, 2), bool))
     np.testing.assert_array_equal(rule.step(expected - 1e-9), np.zeros((3, 2), bool))
+
+
+@pytest.mark.parametrize("threshold, message", [
+    ([0.1, 10.0], r"one value per run: 3 expected, got 2 \(per-channel values are given as \(1, n_channels\)\)"),
+    (np.ones((2, 2)), r"shape \(2, 2\) does not apply to 3 run\(s\) x 2 channel\(s\)"),
+])
+def test_a_parameter_of_another_shape_is_refused_saying_which_shapes_apply(threshold, message):
+    """A flat list of one threshold per channel reads as one per run: refused with the shape to give, not a
+    numpy broadcast error (or, where the counts agree, the thresholds of the wrong runs)."""
+    with pytest.raises(ValueError, match=message):
+        ThresholdConfirm(threshold, 0.0, TS).reset(3, 2)

@@ -3,7 +3,8 @@
 Residual generation (a filter) and evaluation (a decision rule) are separate steps. Each evaluator here is
 a small stateful object for one design: ``reset(n_runs, n_channels)`` then ``step(...)`` once per sample with
 arrays ``(n_runs, n_channels)``. Parameters are scalars, per run (``(n_runs,)``, e.g. a design setting drawn
-per run for a sensitivity study), per channel (``(1, n_channels)``) or both (``(n_runs, n_channels)``). All time arguments are in seconds and the
+per run for a sensitivity study), per channel (``(1, n_channels)``: a flat list of one per channel is refused,
+as it would read as one per run) or both (``(n_runs, n_channels)``). All time arguments are in seconds and the
 sample time is the design's.
 
 - :class:`ThresholdConfirm`: ``|r| > threshold`` held for a confirmation time (the industrial monitor rule).
@@ -26,8 +27,15 @@ def _param(v, n_runs: int, n_channels: int) -> np.ndarray:
     """
     a = np.asarray(v, dtype=float)
     if a.ndim == 1:
+        if a.size not in (1, n_runs):
+            hint = " (per-channel values are given as (1, n_channels))" if a.size == n_channels else ""
+            raise ValueError(f"a 1-D parameter is one value per run: {n_runs} expected, got {a.size}{hint}")
         a = a[:, None]
-    return np.ascontiguousarray(np.broadcast_to(a, (n_runs, n_channels)))
+    try:
+        return np.ascontiguousarray(np.broadcast_to(a, (n_runs, n_channels)))
+    except ValueError:
+        raise ValueError(f"a parameter of shape {a.shape} does not apply to {n_runs} run(s) x {n_channels} "
+                         "channel(s): give a scalar, (n_runs,), (1, n_channels) or (n_runs, n_channels)") from None
 
 
 def _confirm_samples(confirmation_time, sample_time: float) -> np.ndarray:
