@@ -97,6 +97,33 @@ def test_long_run_statistics_match_mil_f_8785c(h, intensity):
         assert _fit_scale(rec[:, :, j], dt, speed, shape, length) == pytest.approx(length, rel=0.1)
 
 
+def test_gust_pitch_and_yaw_rates_are_the_lagged_derivatives_of_w_and_v():
+    """MIL-F-8785C's rotary gusts: q_g = (-s / V) / (1 + 4b s / (pi V)) w_g and r_g = (s / V) / (1 + 3b s / (pi V))
+    v_g. Their standard deviations are the integrals of those filters over the Dryden spectra of w and v, and
+    each series is the lag of its velocity's derivative, with its sign (the rates feed the aerodynamics)."""
+    from scipy.integrate import quad
+
+    h, intensity, dt, speed, span = 2000.0, "moderate", 0.05, 80.0, 44.8
+    rec = _record(h, intensity, dt=dt, tas=speed)
+    su, sv, sw, lu, lv, lw = tb.dryden_scales(h, intensity)
+
+    def spectrum(omega, sigma, length):  # one-sided: its integral over [0, inf) is sigma^2
+        x = length * omega / speed
+        return sigma**2 * length / (np.pi * speed) * (1 + 3 * x**2) / (1 + x**2) ** 2
+
+    std = rec.std(axis=(0, 1))
+    for col, j, sigma, length, lag, sign in ((4, 2, sw, lw, 4 * span / (np.pi * speed), -1.0),
+                                             (5, 1, sv, lv, 3 * span / (np.pi * speed), 1.0)):
+        var = quad(lambda om: (om / speed) ** 2 / (1 + (lag * om) ** 2) * spectrum(om, sigma, length), 0, np.inf,
+                   limit=500)[0]
+        assert std[col] == pytest.approx(np.sqrt(var), rel=0.1)
+        rate = sign * np.diff(rec[:, :, j], axis=0) / (speed * dt)
+        a, lagged = np.exp(-dt / lag), np.zeros_like(rate)
+        for k in range(1, len(rate)):
+            lagged[k] = a * lagged[k - 1] + (1 - a) * rate[k]
+        assert np.corrcoef(lagged[100:].ravel(), rec[101:, :, col].ravel())[0, 1] > 0.99
+
+
 def test_streams_are_per_run_and_nominal_runs_are_calm():
     def first_gusts(runs, seed=5):
         b = make_block("atmosphere.wind", "wind", {"turbulence": "severe"}, n_runs=len(runs), base_step=0.02,
