@@ -50,7 +50,7 @@ def density(altitude) -> np.ndarray:
     """Air density (kg/m^3) at geopotential ``altitude`` (m).
 
     Computed as ``RHO0 * (p / P0) * (T0 / T)``, the gas law anchored at the standard's sea-level density
-    1.225 kg/m^3 (so sea level gives RCAM's constant exactly; ``p / (R T)`` differs by 1e-7).
+    1.225 kg/m^3 (so sea level gives RCAM's constant exactly; ``p / (R T)`` differs by 2e-8 kg/m^3).
     """
     return RHO0 * (pressure(altitude) / P0) * (T0 / temperature(altitude))
 

@@ -203,14 +203,13 @@ def dryden_step(s: DrydenState, noise: np.ndarray, tas, altitude, dt: float, win
     v_new = pair(s["v"], tau_v, tau_r, eta[:, 1])
     w_new = pair(s["w"], tau_w, tau_q, eta[:, 2])
     new = DrydenState(u=u_new, v=v_new, w=w_new, p=p_new)
-    return (new, *dryden_output(new, tas, altitude, wingspan, intensity))
+    return (new, *dryden_output(new, altitude, wingspan, intensity))
 
 
-def dryden_output(s: DrydenState, tas, altitude, wingspan, intensity: str):
-    """Gust velocity (n, 3) and rates (n, 3) of filter state ``s`` (as :func:`dryden_step` returns them).
-
-    ``tas`` is unused by the scales (they depend on altitude only) but kept for a uniform signature.
-    """
+def dryden_output(s: DrydenState, altitude, wingspan, intensity: str):
+    """Gust velocity (n, 3) m/s and rates (n, 3) rad/s of filter state ``s`` (as :func:`dryden_step` returns
+    them) at ``altitude`` (m), of a wing of span ``wingspan`` (m); the airspeed is in the state already (the
+    scales depend on the altitude alone)."""
     su, sv, sw, _, _, lw = dryden_scales(altitude, intensity)
     b = np.asarray(wingspan, dtype=float)
     y_v = _SQRT3 * s["v"][:, 0] + (1.0 - _SQRT3) * s["v"][:, 1]
@@ -352,8 +351,7 @@ class WindBlock(Block):
             # from the first update on
             tas, alt = self.ctx.op("tas"), self.ctx.op("altitude")
             if tas is not None and alt is not None:
-                tas, alt = np.broadcast_to(tas, (n,)), np.broadcast_to(alt, (n,))
-                z["gust"], z["gust_rates"] = dryden_output(s, tas, alt, self._wingspan,
+                z["gust"], z["gust_rates"] = dryden_output(s, np.broadcast_to(alt, (n,)), self._wingspan,
                                                            self.intensity)  # fmt: skip
             z.update({f"dryden_{k}": v for k, v in s.items()})
             if self._quiet is not None:
