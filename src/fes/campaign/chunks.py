@@ -91,10 +91,6 @@ class Layout:
     def run(self) -> np.ndarray:
         return np.arange(self.n_runs, dtype=np.int64)
 
-    def scenario_runs(self, scenario_index: int) -> np.ndarray:
-        """Run ids of a scenario, in row order."""
-        return np.flatnonzero(self.scenario_index == scenario_index).astype(np.int64)
-
     def sampled_cases(self, scenario_index: int) -> np.ndarray:
         """Case indices of a scenario's sampled (non-nominal) cases, in sample order."""
         first = scenario_index * self.spec.cases_per_scenario + int(self.spec.nominal)

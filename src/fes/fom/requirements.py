@@ -63,10 +63,6 @@ class Requirement:
     disturbance: bool = False
     description: str = ""
 
-    @property
-    def is_default(self) -> bool:
-        return self.id is None
-
     def as_dict(self) -> dict:
         return {
             "id": self.id, "detection_window_s": self.detection_window, "detection_periods": self.detection_periods,

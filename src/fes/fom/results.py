@@ -169,9 +169,6 @@ class CampaignResults:
         }
         return out
 
-    def scenario_of_run(self) -> np.ndarray:
-        return self.runs["scenario"]
-
     def rows_in(self, scenario: str, run) -> np.ndarray:
         """Per run id of ``run``: its row in ``scenario`` (an index into the scenario's traces and parameters),
         -1 for a run of another scenario."""

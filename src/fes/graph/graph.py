@@ -65,9 +65,6 @@ class Graph:
         if location is not None:
             self.locations[dst] = location
 
-    def source_of(self, block: str, port: str) -> tuple[str, str]:
-        return self.wires[(block, port)]
-
     def consumers(self) -> dict[tuple[str, str], list[tuple[str, str]]]:
         """Output ``(block, port)`` -> the inputs it feeds."""
         out: dict[tuple[str, str], list[tuple[str, str]]] = {}
