@@ -65,7 +65,7 @@ def _fom(args) -> int:
 
 
 def _text(doc: dict) -> str:
-    from ..report.tables import fmt
+    from .text import fmt
 
     lines = [f"{doc['results']}: campaign {doc['campaign']} ({doc['purpose']}), {doc['n_runs']} runs ("
              + ", ".join(f"{v} {k}" for k, v in doc["run_status"].items()) + ")"]
@@ -101,7 +101,7 @@ def _compare(args) -> int:
         json.dump(out, sys.stdout, indent=1)
         print()
         return 0
-    from ..report.tables import fmt
+    from .text import fmt
 
     print(f"A: {args.a} (campaign {out['a']['campaign']}, {out['a']['purpose']}, {out['a']['n_runs']} runs)")
     print(f"B: {args.b} (campaign {out['b']['campaign']}, {out['b']['purpose']}, {out['b']['n_runs']} runs)")

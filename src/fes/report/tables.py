@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS
+from ..fom.text import fmt
 
 #: how the leaderboard ranks (:func:`fes.fom.matrix.leaderboard`), as the report says it
 LEADERBOARD_RULE = ("Ranked lexicographically, as the ADDSAFE assessment: first the designs with no missed detection, "
@@ -33,16 +33,6 @@ PAPER_PSEUDO_LINEAR = {
 }
 PAPER_SOURCE = ("seed paper (ADDSAFE, H-infinity global filter, 509 LTI plants, fault at 2 s; "
                 "nonlinear simulator at one flight condition: liquid 0.6 s, solid 1.24 s, disconnection 0.42 s)")
-
-
-def fmt(v, digits=3, unit="") -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, float) and not np.isfinite(v):
-        return "-"
-    if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
-        return f"{v}{unit}"
-    return f"{float(v):.{digits}g}{unit}"
 
 
 def _ci(r: dict) -> str:
