@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import json
 
-
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS
 from ..fom.text import fmt
