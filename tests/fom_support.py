@@ -39,7 +39,9 @@ def requirement(id="req", **params):
 
 
 def scenario(id, n_rows, duration=30.0, members=(), requirements=None, parameters=None, traces=None,
-             time=None, nominal_first=True):
+             time=None, nominal_first=False):
+    """A scenario's part of a results file: ``n_rows`` sampled runs, or with ``nominal_first`` its first the
+    nominal one (which the figures of merit hold apart from the draws)."""
     return {"id": id, "n_rows": n_rows, "duration": duration, "members": list(members),
             "requirements": requirements, "parameters": parameters or {}, "traces": traces or {},
             "time": np.zeros(0) if time is None else np.asarray(time, float), "nominal_first": nominal_first}

@@ -322,3 +322,26 @@ def test_a_requirement_s_zeros_leave_out_a_window_but_are_values_of_masking_and_
     req = from_record({"id": "r", "parameters": zeros})
     assert req.detection_window is None and req.detection_time is None
     assert req.masking_time == 0.0 and req.excitation_threshold == 0.0 != DEFAULT.excitation_threshold
+
+
+def test_the_nominal_run_is_the_reference_not_a_draw(tmp_path):
+    """Where a scenario has sampled runs, its nominal run (nominal parameters, noise and turbulence off: in a
+    turbulence scenario, a calm flight) keeps its own figures under status "nominal" and counts in no
+    statistic; a scenario flown with its nominal run alone scores it."""
+    jam = scenario("jam", 4, members=[actuator(), fault("f_jam", position=0.05)], nominal_first=True,
+                   requirements=[requirement("req_jam", detection_window=5.0)],
+                   parameters={"f_jam.onset": np.full(4, 10.0)})
+    alone = scenario("alone", 1, members=[actuator(), fault("f_jam", position=0.05)], nominal_first=True,
+                     requirements=[requirement("req_jam", detection_window=5.0)],
+                     parameters={"f_jam.onset": np.full(1, 10.0)})
+    path = write_results(tmp_path / "n.h5", [jam, alone], [design("mon")],
+                         pulse(0, 11.0) + pulse(1, 12.0) + pulse(4, 13.0))
+    a = assess(path)
+    dr = a.runs["mon"]
+    assert list(dr.status) == ["nominal", "scored", "scored", "scored", "scored"]
+    assert dr.detection_time[0] == pytest.approx(1.0)  # its own figures, shown per run
+    st = next(d for d in a.document["designs"] if d["id"] == "mon")["scenarios"]
+    assert st["jam"]["scored"] == 3 and st["jam"]["excluded"] == {"nominal": 1}
+    assert (st["jam"]["detections"]["k"], st["jam"]["missed_detections"]["k"]) == (1, 2)
+    assert st["jam"]["detection_time_s"]["mean"] == pytest.approx(2.0)
+    assert st["alone"]["scored"] == 1 and st["alone"]["detection_time_s"]["mean"] == pytest.approx(3.0)

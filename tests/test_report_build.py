@@ -108,7 +108,7 @@ def test_residuals_and_thresholds_are_drawn_in_the_units_the_design_gives(tmp_pa
     r = np.zeros((1, len(t), 2))
     r[0, :, 0] = 0.01  # rad
     r[0, :, 1] = 3.0  # a pure number
-    sc = scenario("s", 1, duration=5.0, traces={"mon.residuals": r}, time=t)
+    sc = scenario("s", 1, duration=5.0, traces={"mon.residuals": r}, time=t, nominal_first=True)
     shown = design("mon", settings={"threshold": [0.02, 5.0]}, evaluation="threshold")
     shown.update(residual_names=["angle", "count"], residual_units=["deg", "1"])
     fig = figs.residuals(assess(write_results(tmp_path / "u.h5", [sc], [shown])), "s", "mon")

@@ -42,14 +42,17 @@ DEFINITIONS = {
     "detection_time_std": "sample standard deviation (ddof = 1); null for a single detection",
     "time_resolution": "a design raises its alarms at its sample hits, so a detection time (t_alarm - t_f, t_f "
                        "anywhere between two hits) is known to one sample time",
-    "excluded_runs": "runs that diverged or failed, and runs in which the design failed, are not scored",
+    "excluded_runs": "runs that diverged or failed, runs in which the design failed, and the nominal run of a "
+                     "scenario with sampled runs are not scored",
     "excitation": "solid jam, disconnection and loss of effectiveness need the target's command to move more "
                   "than the requirement's excitation threshold from its reference after the onset",
     "leaderboard": "no missed detection, no false alarm and no run in which the design failed first (then "
                    "fewer; a design that addresses none of "
                    "the faults after those that do), then mean detection time, then cost (filter states, then "
                    "time per step per run)",
-    "scored_runs": "every run that completed, the nominal one included",
+    "scored_runs": "every sampled run that completed; a scenario's nominal run (nominal parameters, noise and "
+                   "turbulence off) is the reference the figures draw the draws against, not one of them, and is "
+                   "scored only where the scenario has no sampled run",
 }
 
 

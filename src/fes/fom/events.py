@@ -21,7 +21,8 @@ design's own sample times:
   alarm does (a false alarm).
 - **estimation**: where a design outputs estimates and an estimate's name matches a fault parameter, the
   RMS error of the logged estimate against the parameter's per-run value from the detection to the end.
-- runs whose simulation diverged or failed, and runs in which the design failed, are excluded and counted.
+- runs whose simulation diverged or failed, and runs in which the design failed, are excluded and counted;
+  so is a scenario's nominal run where the scenario has sampled runs (the reference, not a draw).
 
 Every figure is computed for all runs of a design at once (numpy over the event table).
 """
@@ -37,6 +38,10 @@ from .requirements import Requirement, scenario_requirement
 from .results import CampaignResults
 
 SCORED = "scored"
+#: the status of a nominal run where its scenario has sampled runs: the reference the figures draw the draws
+#: against (nominal parameters, noise and turbulence off), not one of the Monte Carlo's draws, so not scored;
+#: its own figures are computed (``fes fom --runs``)
+NOMINAL = "nominal"
 #: times closer than this (s) are the same instant (edges are timed at k times a step in floating point)
 EPS = 1e-9
 
@@ -104,7 +109,8 @@ class DesignRuns:
     """One design's per-run figures of merit, one entry per (run, design) pair of the campaign.
 
     ``status`` is ``scored``, or why the run is excluded: ``diverged``, ``failed`` (the simulation) or
-    ``design failed``; figures of excluded runs are NaN / False / 0. Times in s. ``addressed``: the scored
+    ``design failed``, whose figures are NaN / False / 0, or ``nominal`` (:data:`NOMINAL`), whose figures are
+    its own but count in no statistic. Times in s. ``addressed``: the scored
     faulty runs one of whose active faults the design addresses (:func:`fes.fom.faults.alarm_addresses`); a
     run of faults it does not address is not missed, and its detection figures are not scored.
     """
@@ -335,11 +341,15 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
     excited = np.where(faulty, ctx.excited[run], np.nan)
 
     est_names, est_rms = _estimation(res, ctx, info, run, ok, det_abs)
+    nominal = np.asarray(res.runs["nominal"], dtype=bool)
+    sampled = set(np.asarray(res.runs["scenario"], dtype=object)[~nominal].tolist())
+    reference = nominal[run] & np.isin(scenario, list(sampled)) & ok
+    status = np.where(reference, NOMINAL, status)
 
     return DesignRuns(
         design=design, design_id=info["id"], alarm_names=alarm_names,
         sample_time=info["sample_time"], run=run, scenario=scenario,
-        nominal=np.asarray(res.runs["nominal"], dtype=bool)[run], status=status.astype(object), reason=reason,
+        nominal=nominal[run], status=status.astype(object), reason=reason,
         faulty=faulty, label=ctx.label[run], t_f=t_f, window=window, t_mask=t_mask, t_end=t_end,
         false_alarms=false_alarms, first_false_alarm=first_false_alarm, detected=detected,
         detection_time=detection_time, missed=missed, isolated=isolated, isolation_time=isolation_time,
