@@ -165,6 +165,15 @@ def test_nan_fails_only_the_run_that_has_it():
     assert out["alarms"][2].tolist() == [0.0]
 
 
+def test_a_design_calling_sys_exit_fails_its_runs_and_the_process_goes_on():
+    blk = _block(D.Exits())
+    blk.initial_discrete()
+    for k in range(10):
+        out = _feed(blk, k * 0.02, np.ones((3, 2)))
+    assert [f.kind for f in blk.failures] == ["exception"] * 3 and out["failed"].all()
+    assert "step() raised SystemExit: 0" in blk.failures[0].message
+
+
 @pytest.mark.parametrize("design, kind, text", [
     (D.WrongShape, "shape", "residuals has shape (3, 2), expected (3, 1)"),
     (D.WrongDtype, "dtype", "residuals has dtype complex128"),

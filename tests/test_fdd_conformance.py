@@ -45,6 +45,7 @@ def test_other_good_designs_pass(cls, bus):
     (D.ReadsHidden, "bus signals", "marks unreadable"),
     (D.ReadsMissing, "bus signals", "'nowhere.y', which is not on bus 'bus_fixture'"),
     (D.RaisesLater, "shapes and dtypes", "step() raised ZeroDivisionError: gain table ran out"),
+    (D.Exits, "shapes and dtypes", "step() raised SystemExit: 0"),
     (D.WrongShape, "shapes and dtypes", "residuals has shape (4, 2), expected (4, 1)"),
     (D.WrongDtype, "shapes and dtypes", "residuals has dtype complex128"),
     (D.NaNInOneRun, "finite outputs", "residuals[0] is nan in run 3 at t = 0.5 s (1 of 4 runs)"),

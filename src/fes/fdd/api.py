@@ -56,6 +56,9 @@ from ..graph.engine import reader
 from .bus import Bus
 
 API_VERSION = "1.0"
+#: what a design's own code may raise that fails the design, not FES: any exception, and ``sys.exit`` (which
+#: would end the campaign's process, with exit code 0 at that); Ctrl-C still stops the run
+DESIGN_ERRORS = (Exception, SystemExit)
 """Version of this API. A design written for 1.x runs on any FES with API 1.y, y >= x."""
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
@@ -647,7 +650,7 @@ class DesignBlock(Block):
         )
         try:
             self.design.reset(self.n_runs, {k: v.copy() for k, v in self.settings.items()}, ctx)
-        except Exception as exc:  # noqa: BLE001 - the design is third-party code; its failure is recorded
+        except DESIGN_ERRORS as exc:  # noqa: BLE001 - the design is third-party code; its failure is recorded
             self._fail_all(0.0, _exception_kind(exc), f"reset() raised {_describe(exc)}")
         return z
 
@@ -681,7 +684,7 @@ class DesignBlock(Block):
             t0 = _time.perf_counter()
             try:
                 raw = self.design.step(float(t), uu)
-            except Exception as exc:  # noqa: BLE001 - recorded as the failure of every run of the batch
+            except DESIGN_ERRORS as exc:  # noqa: BLE001 - recorded as the failure of every run of the batch
                 self._fail_all(t, _exception_kind(exc), f"step() raised {_describe(exc)}")
             else:
                 self.step_seconds += _time.perf_counter() - t0

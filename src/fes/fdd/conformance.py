@@ -41,7 +41,7 @@ from ..db.units import UNITS
 from ..db.catalogue import suggest
 from ..errors import AssemblyError, FesError, UsageError, raised
 from ..graph.block import Block, BlockContext, Params
-from .api import API_VERSION, Design, DesignBlock, DesignContext, check_outputs
+from .api import API_VERSION, DESIGN_ERRORS, Design, DesignBlock, DesignContext, check_outputs
 from .bus import Bus
 
 PASS, FAIL, SKIP, INFO = "pass", "fail", "skip", "info"
@@ -342,7 +342,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     all_rows = np.arange(n)
     try:
         design.reset(n, {k: v.copy() for k, v in settings.items()}, ctx_for(all_rows))
-    except Exception as exc:  # noqa: BLE001
+    except DESIGN_ERRORS as exc:
         report.add("reset", FAIL, f"reset({n}, ...) raised {raised(exc)}")
         return report
     report.add("reset", PASS, f"{n} runs")
@@ -350,7 +350,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     timed: list[float] = []
     try:
         ref = run(design, all_rows, timed)
-    except Exception as exc:  # noqa: BLE001
+    except DESIGN_ERRORS as exc:
         report.add("shapes and dtypes", FAIL, f"step() raised {raised(exc)}")
         return report
     if isinstance(ref, str):
@@ -381,7 +381,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         try:
             d = make()
             again = run(d, all_rows)
-        except Exception as exc:  # noqa: BLE001
+        except DESIGN_ERRORS as exc:
             again = f"raised {raised(exc)}"
         finally:
             if d is not None and d is not design:
@@ -405,7 +405,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     for i in range(min(n, 3) if deterministic else 0):
         try:
             alone = run(design, [i], single_times if i == 0 else None)
-        except Exception as exc:  # noqa: BLE001
+        except DESIGN_ERRORS as exc:
             problems.append(f"run {int(runs[i])} alone: step() raised {raised(exc)}")
             continue
         if isinstance(alone, str):
@@ -419,7 +419,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         rev = all_rows[::-1]
         try:
             back = run(design, rev)
-        except Exception as exc:  # noqa: BLE001
+        except DESIGN_ERRORS as exc:
             back = f"step() raised {raised(exc)}"
         if isinstance(back, str):
             problems.append(f"batch in reverse order: {back}")
@@ -533,7 +533,7 @@ def _engine_check(subject, design, traces, runs, seed, ref):
         res = Engine(g).run(duration, log=log)
     except FesError as exc:
         return name, FAIL, exc.message
-    except Exception as exc:  # noqa: BLE001
+    except DESIGN_ERRORS as exc:
         return name, FAIL, f"{type(exc).__name__}: {exc}"
     R, A, _ = ref
     if not design.direct_feedthrough:  # outputs lag one sample, zero at the start

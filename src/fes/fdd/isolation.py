@@ -299,7 +299,7 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copi
                         raise TypeError(f"step() returned an array of dtype {a.dtype}, expected float (or bool)")
             else:
                 raise ValueError(f"unknown operation {op!r}")
-        except Exception as exc:  # noqa: BLE001 - sent back as the design's failure
+        except (Exception, SystemExit) as exc:  # noqa: BLE001 - sent back as the design's failure
             conn.send_bytes(pack({"error": f"{type(exc).__name__}: {exc}"}))
             continue
         conn.send_bytes(pack({"ok": True}, out))

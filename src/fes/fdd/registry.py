@@ -132,7 +132,7 @@ def load_design_class(spec: str, base_dir: str | Path | None = None) -> type[Des
             module = importlib.import_module(path)
         except ImportError as exc:
             raise UsageError(f"design {spec!r}: cannot import module {path!r} ({exc})") from None
-        except Exception as exc:  # noqa: BLE001 - the module's own code failed
+        except (Exception, SystemExit) as exc:  # noqa: BLE001 - the module's own code failed
             raise UsageError(f"design {spec!r}: importing {path!r} raised {raised(exc)}") from None
         return _checked(_attribute(module, attr, spec), spec)
     _load_builtins()
@@ -216,7 +216,7 @@ def _import_file(path: str, source: str, mtime_ns: int):
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
-    except Exception as exc:  # noqa: BLE001 - report the design file's own error without our traceback
+    except (Exception, SystemExit) as exc:  # noqa: BLE001 - report the design file's own error without our traceback
         del sys.modules[name]
         raise UsageError(f"{path}: importing it raised {raised(exc)}") from None
     return module

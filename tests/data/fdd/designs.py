@@ -110,6 +110,19 @@ class RaisesLater(TrackingMonitor):
         return super().step(t, u)
 
 
+class Exits(TrackingMonitor):
+    """Calls sys.exit in its step: a design's failure, not the end of FES's process (with exit code 0)."""
+
+    name = "exits"
+
+    def step(self, t, u):
+        import sys
+
+        if t > 0.1:
+            sys.exit(0)
+        return super().step(t, u)
+
+
 class WrongShape(TrackingMonitor):
     name = "wrong_shape"
 
