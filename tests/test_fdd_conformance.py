@@ -173,6 +173,7 @@ def test_cli_replays_a_simulation_file(tmp_path, capsys):
     ([f"{DESIGNS}:TrackingMonitor", "--bus", "nope"], "no bus record 'nope'"),
     (["cmd"], "is a 'source.sine', not a design record"),
     ([f"{DESIGNS}:TrackingMonitor", "--runs", "0"], "--runs must be at least 1"),
+    ([f"{DESIGNS}:TrackingMonitor", "--seed", "-1"], "--seed must be a whole number from 0 to"),
 ])
 def test_cli_usage_errors_exit_2(argv, message, capsys):
     code = main(["check-design", *argv, *db_args()])

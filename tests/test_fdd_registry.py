@@ -153,6 +153,19 @@ def test_cli_designs_show(capsys):
     assert main(["designs", "show", "no_such_design"]) == 2
 
 
+def test_cli_designs_show_refuses_declarations_it_cannot_read(tmp_path, capsys):
+    """Shown as check-design and a campaign refuse them, not as a TypeError from listing them."""
+    from fes.cli import main
+
+    (tmp_path / "bad.py").write_text(f"import sys\nsys.path.insert(0, {str(DESIGNS.parent)!r})\n"
+                                     "from designs import TrackingMonitor\n\n"
+                                     "class Bad(TrackingMonitor):\n    alarms = 5\n    sample_time = -0.01\n")
+    assert main(["designs", "show", f"{tmp_path / 'bad.py'}:Bad"]) == 2
+    err = capsys.readouterr().err
+    assert "declares what FES cannot read" in err and "sample_time must be a positive number" in err
+    assert "Traceback" not in err
+
+
 
 def test_an_isolated_designs_files_are_found_without_importing_it(tmp_path, monkeypatch):
     """What a campaign hashes for an isolated design is found on the path; the design's package is not imported

@@ -141,6 +141,7 @@ def test_python_control_statespace_round_trip(tmp_path):
     ({"A": np.ones((2, 3)), "B": np.ones((2, 1)), "C": np.ones((1, 2))}, "A is 2 x 3, expected square"),
     ({"A": [[np.nan]], "B": [[1.0]], "C": [[1.0]]}, "A has NaN or Inf"),
     ({"A": [[1.0]], "B": [[1.0]], "C": [[1.0]], "Ts": [1.0, 2.0]}, "Ts must be one number"),
+    ({"A": [["a"]], "B": [[1.0]], "C": [[1.0]]}, "A must be a matrix of numbers, got text"),
 ])
 def test_bad_filter_files_get_a_clear_error(tmp_path, content, message):
     p = tmp_path / "bad.npz"
@@ -158,6 +159,9 @@ def test_unreadable_files(tmp_path):
     (tmp_path / "f.txt").write_text("A")
     with pytest.raises(UsageError, match="is .npz or .mat"):
         load_statespace(tmp_path / "f.txt")
+    (tmp_path / "t.npz").write_text("A = [1]")  # numpy would read it as a pickle, and advise allowing those
+    with pytest.raises(UsageError, match=r"not a .npz file \(a zip of .npy arrays"):
+        load_statespace(tmp_path / "t.npz")
 
 
 def test_record_problems_are_reported_at_assembly(tmp_path):

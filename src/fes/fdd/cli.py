@@ -78,8 +78,13 @@ def _list(args) -> int:
 def _show(args) -> int:
     from .registry import design_from_spec
 
+    from .api import declaration_problems
+
     d = design_from_spec(args.design, base_dir=Path.cwd())
     try:
+        problems = declaration_problems(d)
+        if problems:  # (info() reads the declarations as they should be)
+            raise UsageError(f"design {args.design!r} declares what FES cannot read: " + "; ".join(problems))
         info = d.info()
     finally:
         d.close()
@@ -108,8 +113,12 @@ def _show(args) -> int:
 def _check(args) -> int:
     from .conformance import alarm_vocabulary, base_steps, check_design, traces_from_simulation
 
+    from ..graph.assemble import MAX_SEED
+
     if args.runs < 1:
         raise UsageError("--runs must be at least 1")
+    if not 0 <= args.seed < MAX_SEED:
+        raise UsageError(f"--seed must be a whole number from 0 to {MAX_SEED - 1}, got {args.seed}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be a positive number of seconds, got {args.duration:g}")
     db = _database(args.db)

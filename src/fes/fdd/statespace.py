@@ -59,8 +59,13 @@ class StateSpaceFilter:
 
     def __post_init__(self):
         for k in "ABCD":
-            setattr(self, k, np.atleast_2d(np.asarray(getattr(self, k), dtype=float)) if np.size(getattr(self, k))
-                    else np.zeros((0, 0)))
+            try:
+                v = np.asarray(getattr(self, k), dtype=float)
+            except (TypeError, ValueError):
+                kind = np.asarray(getattr(self, k)).dtype
+                what = "text" if kind.kind in "US" else f"entries of dtype {kind}"
+                raise UsageError(f"{self.source}: {k} must be a matrix of numbers, got {what}") from None
+            setattr(self, k, np.atleast_2d(v) if v.size else np.zeros((0, 0)))
         n = self.A.shape[0]
         m = self.B.shape[1] if self.B.size else self.D.shape[1]
         p = self.C.shape[0] if self.C.size else self.D.shape[0]
@@ -184,6 +189,10 @@ def _names(v, path, what: str) -> list[str]:
 
 
 def _read_npz(path: Path) -> dict:
+    import zipfile
+
+    if not zipfile.is_zipfile(path):  # (numpy reads any other file as a pickle, and says to allow pickles)
+        raise UsageError(f"{path}: not a .npz file (a zip of .npy arrays, as numpy.savez writes)")
     with np.load(path, allow_pickle=False) as f:
         return {k: f[k] for k in f.files}
 
