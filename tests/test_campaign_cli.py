@@ -134,6 +134,27 @@ def test_a_damaged_results_file_is_refused_without_a_traceback(results, tmp_path
         assert "damaged" in err or "cannot be read" in err, (argv, err)
 
 
+@pytest.mark.parametrize("change, message", [
+    (lambda f: f.__delitem__("runs"), "lacks the group(s) runs"),
+    (lambda f: f.attrs.__setitem__("format_version", "99"), "results of format version '99', which this FES does "
+                                                             "not read (it reads 1)"),
+])
+def test_a_results_file_of_missing_groups_or_another_format_is_refused(change, message, results, tmp_path, capsys):
+    """Whole HDF5, but not what this FES reads: every reader of results says so (exit 2), none reads it wrong."""
+    import shutil
+
+    import h5py
+
+    odd = tmp_path / "odd.h5"
+    shutil.copy(results, odd)
+    with h5py.File(odd, "r+") as f:
+        change(f)
+    for argv in (["campaign", "status", str(odd)], ["fom", str(odd)], ["replay", str(odd), "3", *CLI_DB]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, (argv, err)
+
+
 def test_status_of_a_campaign_in_progress_says_how_to_complete_it(tmp_path, capsys):
     """The command it suggests names the databases and plugins the campaign was started with."""
     from fes.campaign.store import _resume_command

@@ -630,7 +630,16 @@ class ResultsFile:
             with h5py.File(self.path, "r") as f:
                 if f.attrs.get("format") != FORMAT:
                     raise FesError(f"{self.path}: not a FES campaign results file (written by fes campaign run)")
+                if str(f.attrs.get("format_version", "")) != FORMAT_VERSION:
+                    raise FesError(f"{self.path}: results of format version {f.attrs.get('format_version')!r}, "
+                                   f"which this FES does not read (it reads {FORMAT_VERSION}): written by another "
+                                   "version of FES")
                 self.attrs = dict(f.attrs)
+                missing = [g for g in ("runs", "run_designs", "events", "designs", "timings", "provenance",
+                                       "scenarios") if g not in f]
+                if missing:
+                    raise FesError(f"{self.path}: a results file that lacks the group(s) {', '.join(missing)}: "
+                                   "damaged, or not written by fes campaign run")
                 self.runs = read_table(f["runs"])
                 self.run_designs = read_table(f["run_designs"])
                 self.events = read_table(f["events"])
@@ -641,6 +650,8 @@ class ResultsFile:
                                         "dimensions": list(g["dimensions"].asstr()[()]) if g["dimensions"].shape[0]
                                         else [], "traces": sorted(g["traces"]), "parameters": sorted(g["parameters"])}
                                   for sid, g in f["scenarios"].items()}
+        except (KeyError, ValueError) as exc:  # a group or column gone from inside: damaged
+            raise FesError(f"{self.path}: a damaged results file ({exc})") from None
         except OSError as exc:
             raise FesError(f"{self.path}: cannot be read as HDF5 ({exc})") from None
 
@@ -685,6 +696,9 @@ def status_summary(path: str | os.PathLike) -> dict:
     if path.is_file() and not folder.exists():
         res = ResultsFile(path)
         st = res.runs["status"]
+        if not bool(res.attrs.get("complete")):  # (a merge writes the whole campaign, complete)
+            raise FesError(f"{path}: its attribute complete is false, which no merged campaign has: damaged, or "
+                           "written by something else than fes campaign run")
         return {"file": str(path), "campaign": res.attrs["campaign"], "complete": True, "n_runs": res.n_runs,
                 "n_chunks": int(len(res.timings["chunk"])), "chunks_done": int(len(res.timings["chunk"])),
                 "counts": {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))},
