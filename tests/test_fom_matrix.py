@@ -67,6 +67,8 @@ def test_leaderboard_is_lexicographic(doc):
     assert [e["clean"] for e in board] == [True, True, True, False, False]
     assert board[0]["mean_detection_time_s"] == pytest.approx(1.0)
     assert board[3]["false_alarm_runs"] == 1 and board[4]["fault_scenarios_addressed"] == 0
+    # what the missed detections count over: the faulty runs of the scenarios each design addresses
+    assert board[4]["addressed_runs"] == 0 and all(e["addressed_runs"] > 0 for e in board[:4])
 
 
 def test_leaderboard_order_of_criteria():

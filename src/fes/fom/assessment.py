@@ -142,7 +142,7 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
         per_design_runs[did] = dr
         cost = stats.cost(res, d)
         by_scenario, robust = {}, {}
-        total_missed = total_fa = 0
+        total_missed = total_fa = total_addressed = 0
         means = []
         addressed = 0
         for s in scenarios:
@@ -163,6 +163,7 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
             if app and st["faulty_runs"]:
                 addressed += 1
                 total_missed += st["missed_detections"]["k"]
+                total_addressed += st["addressed_runs"]
                 if st["detection_time_s"]["mean"] is not None:
                     means.append(st["detection_time_s"]["mean"])
         totals = stats.summary(dr)
@@ -176,7 +177,8 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
         cells_not_met = sum(1 for r in matrix_rows if r["design"] == did
                             for c in r["cells"].values() if c["status"] == mx.NOT_MET)
         board.append({
-            "design": did, "name": info["name"], "missed": total_missed, "false_alarm_runs": total_fa,
+            "design": did, "name": info["name"], "missed": total_missed, "addressed_runs": total_addressed,
+            "false_alarm_runs": total_fa,
             "failed_runs": int(totals["excluded"].get("design failed", 0)),
             "false_alarms_per_hour": totals["false_alarms_per_hour"],
             "mean_detection_time_s": float(np.mean(means)) if means else None,

@@ -71,7 +71,8 @@ def _text(doc: dict) -> str:
              + ", ".join(f"{v} {k}" for k, v in doc["run_status"].items()) + ")"]
     lines.append("leaderboard (no missed detection and no false alarm, then detection time, then cost):")
     for e in doc["leaderboard"]:
-        lines.append(f"  {e['rank']}. {e['design']}: {'clean' if e['clean'] else 'NOT clean'}, missed {e['missed']}, "
+        lines.append(f"  {e['rank']}. {e['design']}: {'clean' if e['clean'] else 'NOT clean'}, missed {e['missed']} of "
+                     f"{e['addressed_runs']} faulty runs addressed, "
                      f"false-alarm runs {e['false_alarm_runs']}, mean detection time "
                      f"{fmt(e['mean_detection_time_s'])} s, {e['fault_scenarios_addressed']} fault scenario(s) "
                      f"addressed, states {fmt(e['states'])}")

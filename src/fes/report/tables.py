@@ -40,13 +40,14 @@ def _ci(r: dict) -> str:
 
 
 def leaderboard(a: Assessment) -> tuple[list[str], list[list[str]]]:
-    header = ["rank", "design", "no missed, no false alarm", "missed runs", "false-alarm runs", "false alarms / h",
-              "mean detection time [s]", "fault scenarios addressed", "cells not met", "states / inputs / outputs",
-              "time per step per run [us]"]
+    header = ["rank", "design", "no missed, no false alarm", "missed / faulty runs addressed", "false-alarm runs",
+              "false alarms / h", "mean detection time [s]", "fault scenarios addressed", "cells not met",
+              "states / inputs / outputs (residuals + alarms + estimates)", "time per step per run [us]"]
     rows = []
     for e in a.document["leaderboard"]:
         tps = e["time_per_step_per_run_s"]
-        rows.append([str(e["rank"]), e["design"], "yes" if e["clean"] else "no", str(e["missed"]),
+        rows.append([str(e["rank"]), e["design"], "yes" if e["clean"] else "no",
+                     f"{e['missed']} / {e['addressed_runs']}",
                      str(e["false_alarm_runs"]), fmt(e["false_alarms_per_hour"]), fmt(e["mean_detection_time_s"]),
                      str(e["fault_scenarios_addressed"]), str(e["cells_not_met"]),
                      f"{fmt(e['states'])} / {fmt(e['inputs'])} / {fmt(e['outputs'])}",
