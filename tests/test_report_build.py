@@ -122,6 +122,24 @@ def test_residuals_and_thresholds_are_drawn_in_the_units_the_design_gives(tmp_pa
     assert levels == [-5.0, 5.0]
 
 
+def test_every_residual_is_drawn_and_of_too_many_those_that_move_most(tmp_path):
+    """Six residuals, drawn all six; asked for two, the two that reach furthest against their thresholds, in
+    their order, and the title says so."""
+    t = np.arange(0, 5.01, 0.1)
+    r = np.zeros((3, len(t), 6))
+    r[:, :, 4] = 0.9  # 9 thresholds
+    r[:, :, 1] = 0.5  # 5 thresholds
+    r[:, :, 2] = 1.0  # 2 thresholds
+    sc = scenario("s", 3, duration=5.0, traces={"mon.residuals": r}, time=t, nominal_first=True)
+    six = design("mon", settings={"threshold": [0.1, 0.1, 0.5, 0.1, 0.1, 0.1]}, evaluation="threshold")
+    six.update(residual_names=[f"c{i}" for i in range(6)])
+    a = assess(write_results(tmp_path / "six.h5", [sc], [six]))
+    assert [ax.get_ylabel() for ax in figs.residuals(a, "s", "mon").axes] == [f"c{i}" for i in range(6)]
+    fig = figs.residuals(a, "s", "mon", max_channels=2)
+    assert [ax.get_ylabel() for ax in fig.axes] == ["c1", "c4"]
+    assert "the 2 of its 6 residuals that move most" in fig._suptitle.get_text()
+
+
 def test_cusum_threshold_is_not_drawn_on_the_residual(tmp_path):
     t = np.arange(0, 5.01, 0.1)
     sc = scenario("s", 1, duration=5.0, traces={"cus.residuals": np.zeros((1, len(t), 1))}, time=t)

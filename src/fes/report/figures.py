@@ -103,9 +103,11 @@ def detection_times(a: Assessment, scenario: str) -> Figure | None:
 # -- residual histories -----------------------------------------------------------------------------------
 
 
-def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, max_channels: int = 4) -> Figure | None:
+def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, max_channels: int = 8) -> Figure | None:
     """Residuals of every repetition (grey) against the nominal run (black), with the thresholds when the
-    design records them (``threshold`` setting, not for CUSUM), the masking time (shaded) and the onsets."""
+    design records them (``threshold`` setting, not for CUSUM), the masking time (shaded) and the onsets.
+    Every residual, up to ``max_channels``; of more, those that move most against their threshold (or their
+    largest value where none is recorded), in their order, the title saying which."""
     res = a.results
     sc = res.scenarios[scenario]
     signal = f"{design}.residuals"
@@ -123,10 +125,15 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     y = np.asarray(res.traces(scenario, signal, rows), dtype=float).reshape(len(rows), len(sc.time), -1)
     info = res.design(res.design_ids.index(design))
     names = info["residual_names"] or [f"r{i + 1}" for i in range(y.shape[2])]
-    k = min(y.shape[2], max_channels)
     settings = info.get("settings") or {}
     thr = settings.get("threshold") if info.get("evaluation") != "cusum" else None
     thr = None if thr is None else np.broadcast_to(np.asarray(thr, dtype=float).reshape(-1), (y.shape[2],))
+    channels = np.arange(y.shape[2])
+    if y.shape[2] > max_channels:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            peak = np.nanmax(np.abs(y), axis=(0, 1)) / (thr if thr is not None else 1.0)
+        channels = np.sort(np.argsort(-np.nan_to_num(peak, nan=-1.0), kind="stable")[:max_channels])
+    k = len(channels)
     # each residual in the unit its design shows it in (Design.residual_units; computed in SI), where it says
     shown = list(info.get("residual_units") or ())
     if len(shown) == y.shape[2] and all(u in UNITS for u in shown):
@@ -140,7 +147,7 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     axes = fig.subplots(k, 1, sharex=True, squeeze=False)[:, 0]
     t_f = a.context.t_f[runs]
     t_mask = float(np.nanmax(a.context.t_mask[runs])) if len(runs) else 0.0
-    for c, ax in enumerate(axes):
+    for c, ax in zip(channels, axes):
         rep = y[~nominal, :, c]
         if rep.size:  # one collection, drawn in one go, and an image in the PDF (some 10^5 points a panel)
             segments = np.stack([np.broadcast_to(t, rep.shape), rep], axis=-1)
@@ -167,8 +174,9 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     axes[0].legend(loc="upper left", fontsize=7, ncol=5, framealpha=0.8)
     axes[-1].set_xlabel("time [s]")
     extra = "" if len(keep) == len(here) else f", first {max_runs} of {len(here) - int(dr.nominal[here].sum())}"
-    fig.suptitle(f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run)",
-                 fontsize=10)
+    which = "" if k == y.shape[2] else f"; the {k} of its {y.shape[2]} residuals that move most"
+    fig.suptitle(f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run"
+                 f"{which})", fontsize=10)
     if thr is None:
         axes[0].set_title("no threshold recorded for this design" if info.get("evaluation") != "cusum"
                           else "CUSUM evaluation: the threshold applies to the cumulative sum", fontsize=8)
