@@ -14,7 +14,8 @@ from fes.cli import main
 from fes.fom.assessment import assess
 from fes.report import figures as figs
 
-from fom_support import design, fault, pulse, requirement, scenario, toy_report, toy_results, write_results
+from fom_support import (actuator, design, fault, pulse, requirement, scenario, toy_report, toy_results,
+                         write_results)
 
 
 @pytest.fixture(scope="module")
@@ -202,3 +203,21 @@ def test_a_pdf_table_row_is_as_tall_as_its_wrapped_text():
     assert cells[1, 1].get_height() > 3 * cells[2, 1].get_height()  # a wrapped row, a one-line row
     assert len(pages) == 3  # 6 x (8 + 1) lines at some 28 a page
     assert cells[1, 1].get_width() > 3 * cells[1, 0].get_width()  # the long column the wider
+
+
+def test_the_paper_s_pseudo_linear_numbers_stand_beside_linear_plants_only(tmp_path):
+    """The seed paper's table is of 509 linear plants: a solid jam flown on the plant grid gets its numbers
+    beside it, the same jam on the nonlinear aircraft none."""
+    from fes.report import tables
+
+    grid = {"id": "lti_plants", "type": "aircraft.lti_grid", "parameters": {}, "links": []}
+    linear = scenario("pl", 2, members=[grid, actuator(), fault("f_solid", position=0.05)],
+                      requirements=[requirement(detection_window=5.0)])
+    nonlinear = scenario("nl", 2, members=[actuator(), fault("f_solid", position=0.05)],
+                         requirements=[requirement(detection_window=5.0)])
+    a = assess(write_results(tmp_path / "pl.h5", [linear, nonlinear], [design("mon")],
+                             pulse(0, 11.0) + pulse(1, 11.0) + pulse(2, 11.0) + pulse(3, 11.0)))
+    _, rows, any_paper = tables.pseudo_linear(a)
+    by_case = {r[1]: r for r in rows}
+    assert any_paper and set(by_case) == {"solid (pl)", "nl"}
+    assert by_case["solid (pl)"][-4] == "0.8996" and by_case["nl"][-4:] == ["-"] * 4

@@ -129,6 +129,8 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
             "faults": [{"id": f.id, "type": f.type, "mode": f.mode, "target": f.target, "label": f.label}
                        for f in rf.faults],
             "fault_free": not faulty.any(), "runs": int(len(runs)), "faulty_runs": int(faulty.sum()),
+            # flown on a grid of linear plants (the pseudo-linear assessment), not on the nonlinear aircraft
+            "linear_plants": any(m.get("type") == "aircraft.lti_grid" for m in sc.members),
             "requirement": req.as_dict(), "requirement_summary": req.summary(),
             "requirement_recorded": sc.requirements is not None,
             "not_excited_runs": [int(r) for r in not_excited],

@@ -105,13 +105,15 @@ def pseudo_linear(a: Assessment) -> tuple[list[str], list[list[str]], bool]:
     """Detection time per case in the seed paper's layout (mean, min, max, std), beside the paper's numbers.
 
     Returns the header, the rows and whether any row is a case the paper published (liquid jamming, solid
-    jamming, disconnection).
+    jamming, disconnection) flown on linear plants as the paper's table was: a nonlinear flight's row has no
+    paper numbers beside it.
     """
     header = ["design", "case (scenario)", "mean [s]", "min [s]", "max [s]", "std [s]", "detected / faulty",
               "false alarms (fault-free runs)", "paper mean", "paper min", "paper max", "paper std"]
     rows = []
     any_paper = False
-    modes = {s["id"]: [f["mode"] for f in s["faults"]] for s in a.document["scenarios"]}
+    modes = {s["id"]: [f["mode"] for f in s["faults"]] if s.get("linear_plants") else []
+             for s in a.document["scenarios"]}
     for d in a.document["designs"]:
         fa_free = [(sid, st) for sid, st in d["scenarios"].items() if not st["faulty_runs"]]
         fa_txt = ", ".join(f"{sid} {st['false_alarm_runs']['k']}/{st['false_alarm_runs']['n']}"
