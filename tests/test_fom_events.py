@@ -345,3 +345,14 @@ def test_the_nominal_run_is_the_reference_not_a_draw(tmp_path):
     assert (st["jam"]["detections"]["k"], st["jam"]["missed_detections"]["k"]) == (1, 2)
     assert st["jam"]["detection_time_s"]["mean"] == pytest.approx(2.0)
     assert st["alone"]["scored"] == 1 and st["alone"]["detection_time_s"]["mean"] == pytest.approx(3.0)
+
+
+def test_a_fault_free_scenario_s_requirement_reads_as_its_false_alarms_alone(synthetic, tmp_path):
+    summaries = {s["id"]: s["requirement_summary"] for s in assess(synthetic).document["scenarios"]}
+    assert summaries == {"free": "0 false-alarm run(s) allowed",
+                         "jam": "detect within 5 s, 0 false-alarm run(s) and 0 missed allowed"}
+    gust = scenario("gust", 2, requirements=[requirement("req_disturbance", disturbance=1.0)])
+    a = assess(write_results(tmp_path / "g.h5", [gust], [design("mon")]))
+    assert a.document["scenarios"][0]["requirement_summary"] == (
+        "0 false-alarm run(s) allowed, the disturbance is not a fault: a design's disturbance class is the right "
+        "diagnosis")

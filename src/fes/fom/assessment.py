@@ -131,7 +131,7 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
             "fault_free": not faulty.any(), "runs": int(len(runs)), "faulty_runs": int(faulty.sum()),
             # flown on a grid of linear plants (the pseudo-linear assessment), not on the nonlinear aircraft
             "linear_plants": any(m.get("type") == "aircraft.lti_grid" for m in sc.members),
-            "requirement": req.as_dict(), "requirement_summary": req.summary(),
+            "requirement": req.as_dict(), "requirement_summary": req.summary(fault_free=not faulty.any()),
             "requirement_recorded": sc.requirements is not None,
             "not_excited_runs": [int(r) for r in not_excited],
             "status": {k: int(np.count_nonzero(runs_status[runs] == k)) for k in sorted(set(runs_status[runs]))},

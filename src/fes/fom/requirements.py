@@ -73,8 +73,14 @@ class Requirement:
             "disturbance": self.disturbance, "description": self.description,
         }
 
-    def summary(self) -> str:
-        """One line for the report: the window and the allowances."""
+    def summary(self, fault_free: bool = False) -> str:
+        """One line for the report: the window and the allowances (of a scenario ``fault_free``, the false alarms
+        alone; of a disturbance, that it is not a fault)."""
+        if fault_free:
+            parts = [f"{self.false_alarms} false-alarm run(s) allowed"]
+            if self.disturbance:
+                parts.append("the disturbance is not a fault: a design's disturbance class is the right diagnosis")
+            return ("" if self.id else "default requirement: ") + ", ".join(parts)
         parts = []
         if self.detection_window is not None:
             parts.append(f"detect within {self.detection_window:g} s")
