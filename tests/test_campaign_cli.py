@@ -86,6 +86,8 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     # nothing a campaign computed is replaced: its results file is not an output of anything else
     (["replay", "{results}", "5", "-o", "{results}"], "holds a campaign's results"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}", "--serial"], "is a folder; give the name of a file"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.png", "--serial"], "give a name ending in .h5 or .hdf5"),
+    (["replay", "{results}", "5", "-o", "{tmp}/r.png"], "give a name ending in .h5 or .hdf5"),
     (["campaign", "run", "toy_lhs", "-o", "{results}/x.h5", "--serial"], "cannot make its folder"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--max-attempts", "0"], "--max-attempts must be at least 1"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--serial", "--plugin", "{tmp}/broken.py"],

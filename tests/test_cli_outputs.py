@@ -3,6 +3,8 @@ file-system errors they report instead of a traceback."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from fes.cli import main
@@ -52,6 +54,31 @@ def test_refused_before_any_work(argv, message, places, capsys):
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err, err
     assert sorted(p.name for p in places.iterdir()) == before  # nothing written, no temporary file left
+
+
+@pytest.mark.parametrize("argv", [
+    ["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", "{t}/x.h5"],
+    ["identify", "b747", "--method", "sls", "-o", "{t}/x.h5"],
+    ["linearise", "--tas", "80", "--altitude", "300", "-o", "{t}/l.npz"],
+    ["plants", "--grid", "grid_coarse", "-o", "{t}/p.h5"],
+    ["campaign", "run", "benchmark", "-o", "{t}/c.h5"],
+])
+def test_a_folder_that_cannot_be_written_in_is_refused_before_any_work(argv, tmp_path, capsys, monkeypatch):
+    """(Root writes in a read-only folder, so the folder's refusal is the system's, given here.)"""
+    import tempfile
+
+    made = tempfile.TemporaryFile
+
+    def refuse(*args, dir=None, **kwargs):
+        if Path(dir) == tmp_path:
+            raise PermissionError(13, "Permission denied")
+        return made(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "TemporaryFile", refuse)
+    assert main([a.format(t=tmp_path) for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert f"cannot write in its folder {tmp_path}: Permission denied" in err and "Traceback" not in err, err
+    assert not list(tmp_path.iterdir())
 
 
 def test_a_file_system_refusal_is_one_line(tmp_path, capsys, monkeypatch):

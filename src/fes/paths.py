@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 from .errors import UsageError
@@ -18,7 +19,7 @@ def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bo
 
     Refused (:class:`~fes.errors.UsageError`): a folder; a name that does not end in one of ``suffixes``
     (where given: the format the command writes); a path whose folder cannot be made (a file stands where a
-    folder should, no permission); and a campaign's results file, which only ``fes campaign run --resume``
+    folder should, no permission) or written in; and a campaign's results file, which only ``fes campaign run --resume``
     completes and nothing else replaces (a replay or a simulation written over it would lose every run).
     ``keep_results=False`` lets the campaign runner itself name one, to complete it.
     """
@@ -31,6 +32,11 @@ def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bo
         p.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise UsageError(f"{option} {path}: cannot make its folder {p.parent}: {exc.strerror or exc}") from None
+    try:  # a folder this process may not write in is found now, not after the work the file was to keep
+        with tempfile.TemporaryFile(dir=p.parent):
+            pass
+    except OSError as exc:
+        raise UsageError(f"{option} {path}: cannot write in its folder {p.parent}: {exc.strerror or exc}") from None
     if keep_results and p.is_file() and _campaign_results(p):
         raise UsageError(f"{option} {path} holds a campaign's results (fes campaign run): write elsewhere, or "
                          "remove it first")

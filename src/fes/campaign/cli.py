@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
-from ..paths import output_file
+from ..paths import HDF5_SUFFIXES, output_file
 
 
 def _plugin_option(p) -> None:
@@ -83,7 +83,7 @@ def _run(args) -> int:
     from .runner import run_campaign
     from .store import ResultsFile, design_failure_lines, parts_dir
 
-    output_file(args.output, keep_results=False)  # not a folder, its folder made: before the campaign
+    output_file(args.output, keep_results=False, suffixes=HDF5_SUFFIXES)  # before the campaign
     if args.max_attempts is not None and args.max_attempts < 1:
         raise UsageError(f"--max-attempts must be at least 1, got {args.max_attempts}")
     if args.max_attempts is not None and args.scheduler:
@@ -230,7 +230,7 @@ def _replay(args) -> int:
     if args.run < 0:
         raise UsageError(f"RUN_ID must be a run id (0 or more), got {args.run}")
     if args.output:
-        output_file(args.output)  # before the flight: not a folder, nor the results it replays
+        output_file(args.output, suffixes=HDF5_SUFFIXES)  # before the flight: nor the results it replays
     r = replay(args.results, args.run, db_paths=args.db, plugins=args.plugin)
     res = r.result
     diffs = r.differences()
