@@ -210,3 +210,17 @@ def test_paths_are_made_absolute_for_a_scheduler_s_workers(tmp_path, monkeypatch
     assert args.db == [str(tmp_path / "mine.xml")]
     assert args.plugin == [str(tmp_path / "blocks.py"), "my_package.blocks"]
     assert args.design == [f"{tmp_path / 'my_monitor.py'}:JamMonitor", "hinf_global", "pkg.mod:Cls"]
+
+
+def test_an_interruption_before_any_chunk_finished_says_none_is_kept(tmp_path, capsys):
+    from fes.campaign.cli import stopped
+
+    parts = tmp_path / "r.h5.parts"
+    parts.mkdir()
+    (parts / "plan.json").write_text("{}")
+    assert stopped("fes campaign run", KeyboardInterrupt(), parts, "run it again with --resume") == 130
+    assert capsys.readouterr().err == ("fes campaign run: interrupted; no chunk had finished, so none is kept; run it "
+                                       "again with --resume\n")
+    (parts / "chunk-000000.h5").write_bytes(b"")
+    stopped("fes campaign run", KeyboardInterrupt(), parts, "run it again with --resume")
+    assert f"the finished chunks are kept in {parts}" in capsys.readouterr().err

@@ -144,8 +144,9 @@ def stopped(command: str, exc: BaseException, parts, then: str) -> int:
     """Say that a campaign was stopped from outside its runs (Ctrl-C, or a :class:`ClusterError`), with the
     folder ``parts`` that keeps its finished chunks and what to do ``then``; the exit code (130 for Ctrl-C)."""
     interrupted = isinstance(exc, KeyboardInterrupt)
-    print(f"{command}: {'interrupted' if interrupted else exc}; the finished chunks are kept in {parts}; {then}",
-          file=sys.stderr)
+    kept = any(Path(parts).glob("chunk-*.h5"))
+    where = f"the finished chunks are kept in {parts}" if kept else "no chunk had finished, so none is kept"
+    print(f"{command}: {'interrupted' if interrupted else exc}; {where}; {then}", file=sys.stderr)
     return 130 if interrupted else exc.exit_code
 
 
