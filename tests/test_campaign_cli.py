@@ -88,13 +88,19 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     (["campaign", "run", "toy_lhs", "-o", "{tmp}", "--serial"], "is a folder; give the name of a file"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.png", "--serial"], "give a name ending in .h5 or .hdf5"),
     (["replay", "{results}", "5", "-o", "{tmp}/r.png"], "give a name ending in .h5 or .hdf5"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}/sim.h5", "--serial", "--resume"],
+     "exists and is not a campaign's results (its format is 'fes-simulation')"),
     (["campaign", "run", "toy_lhs", "-o", "{results}/x.h5", "--serial"], "cannot make its folder"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--max-attempts", "0"], "--max-attempts must be at least 1"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--serial", "--plugin", "{tmp}/broken.py"],
      "importing it raised SyntaxError: '(' was never closed (broken.py, line 2)"),
 ])
 def test_user_mistakes_exit_2_with_a_message(argv, message, results, tmp_path, capsys):
+    import h5py
+
     (tmp_path / "broken.py").write_text("import numpy\nx = (\n")
+    with h5py.File(tmp_path / "sim.h5", "w") as f:
+        f.attrs["format"] = "fes-simulation"
     before = results.read_bytes()
     argv = [a.format(tmp=tmp_path, results=results) for a in argv]
     if argv[0] == "campaign" and argv[1] == "run" or argv[0] == "replay":

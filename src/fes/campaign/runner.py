@@ -383,6 +383,10 @@ def run_campaign(
 def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_paths, max_attempts, t0):
     """:func:`run_campaign`'s work, this process holding the campaign's file."""
     folder = PartsFolder(parts_dir(output))
+    other = _format_of(output) if output.is_file() else None
+    if other not in (None, FORMAT):
+        raise UsageError(f"{output} exists and is not a campaign's results (its format is {other!r}): write "
+                         "elsewhere, or remove it first")
     if not resume and (output.exists() or folder.path.exists()):
         what = output if output.exists() else folder.path
         raise UsageError(f"{what} exists; pass --resume to complete that campaign, or remove it first")
@@ -482,6 +486,18 @@ def _complete_output(output: Path, plan: Plan) -> dict[str, int]:
     except OSError as exc:
         raise UsageError(f"{output} exists but cannot be read ({exc}); remove it") from None
     return {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))}
+
+
+def _format_of(path: Path) -> str | None:
+    """The format attribute of HDF5 file ``path`` (``""`` where it has none), or None where it cannot be read as
+    HDF5 (damaged, or another kind of file: the resume says so)."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            return str(f.attrs.get("format", ""))
+    except (OSError, ValueError):
+        return None
 
 
 def _progress_bar(total: int, initial: int, progress: bool | None):
