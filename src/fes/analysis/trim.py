@@ -225,7 +225,7 @@ def envelope_violations(c: RcamConstants, tas, altitude) -> tuple[np.ndarray, np
     for code, value, (lo, hi), scale, unit, what, why in checks:
         out = (value < lo - tol * max(1.0, abs(lo))) | (value > hi + tol * max(1.0, abs(hi)))
         for i in np.flatnonzero(out):
-            extra = f", Mach {mach[i]:.2f}" if code == "envelope_tas" else ""
+            extra = f", Mach {mach[i]:.3g}" if code == "envelope_tas" else ""
             text = f"{what} {value[i] * scale:g} {unit}{extra} is outside {lo * scale:g} to {hi * scale:g} {unit}{why}"
             if reason[i]:  # every violation is named; the first gives the reason code
                 message[i] += "; " + text
@@ -294,6 +294,9 @@ def _max_residual(xdot, turn_rate):
     )
 
 
+# a point outside the envelope (1e308 m/s) is refused by name; its arithmetic, carried with the others, would
+# only add numpy's overflow warnings to the message
+@np.errstate(over="ignore", invalid="ignore")
 def trim_batch(
     constants: RcamConstants,
     tas,
