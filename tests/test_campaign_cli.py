@@ -82,7 +82,8 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     (["campaign", "status", "{tmp}/none.h5"], "neither a results file nor a campaign in progress"),
     (["replay", "{results}", "99"], "no run 99; run ids go from 0 to 12"),
     (["replay", "{results}", "-1"], "RUN_ID must be a run id"),
-    (["replay", "{tmp}", "0"], "no such file"),
+    (["replay", "{tmp}/none.h5", "0"], "no such file"),
+    (["replay", "{tmp}", "0"], "a folder, not a results file"),
     # nothing a campaign computed is replaced: its results file is not an output of anything else
     (["replay", "{results}", "5", "-o", "{results}"], "holds a campaign's results"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}", "--serial"], "is a folder; give the name of a file"),

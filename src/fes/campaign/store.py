@@ -625,7 +625,7 @@ class ResultsFile:
     def __init__(self, path: str | os.PathLike):
         self.path = Path(path)
         if not self.path.is_file():
-            raise FesError(f"{self.path}: no such file")
+            raise FesError(f"{self.path}: " + ("a folder, not a results file" if self.path.is_dir() else "no such file"))
         try:
             with h5py.File(self.path, "r") as f:
                 if f.attrs.get("format") != FORMAT:

@@ -92,7 +92,7 @@ def read_simulation(path: str | os.PathLike) -> SimulationFile:
     """Open a file written by :func:`write_simulation`, with a clear error for anything else."""
     path = Path(path)
     if not path.is_file():
-        raise FesError(f"{path}: no such file")
+        raise FesError(f"{path}: " + ("a folder, not a simulation file" if path.is_dir() else "no such file"))
     try:
         with h5py.File(path, "r") as f:
             attrs = dict(f.attrs)
