@@ -13,6 +13,7 @@ from fes.cli import main
 @pytest.fixture
 def places(tmp_path):
     (tmp_path / "folder").mkdir()
+    (tmp_path / "folder.h5").mkdir()
     (tmp_path / "a_file").write_text("not a folder")
     return tmp_path
 
@@ -38,7 +39,7 @@ def places(tmp_path):
     (["trim", "--tas", "80", "--altitude", "300", "--xcg", "nan"], "--xcg must be a finite number"),
     (["trim", "--tas", "1e308", "--altitude", "300"], "true airspeed 1e+308 m/s, Mach 2.95e+305 is outside 70 to 110"),
     (["plants", "--grid", "grid_coarse", "-o", "{t}/folder"], "is a folder"),
-    (["plot", "{t}/folder", "rcam.p", "-o", "{t}/p.png"], "folder: a folder, not a simulation file"),
+    (["plot", "{t}/folder.h5", "rcam.p", "-o", "{t}/p.png"], "folder.h5: a folder, not a simulation file"),
     (["check-design", "local_monitor", "--duration", "-1"], "--duration must be a positive number of seconds"),
     (["check-design", "local_monitor", "--set", "nosuch=1"], "design 'local_monitor' has no setting 'nosuch'"),
     (["check-design", "local_monitor", "--set", "threshold=0.3s"], "declares it in"),
