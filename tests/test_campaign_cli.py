@@ -88,6 +88,8 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     (["replay", "{results}", "5", "-o", "{results}"], "holds a campaign's results"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}", "--serial"], "is a folder; give the name of a file"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.png", "--serial"], "give a name ending in .h5 or .hdf5"),
+    (["campaign", "run", "toy_lhs", "-o", "{tmp}/x.h5", "--serial", "--bus", "bus"],
+     "--bus names the bus a --design class reads: give --design, or leave --bus out"),
     (["replay", "{results}", "5", "-o", "{tmp}/r.png"], "give a name ending in .h5 or .hdf5"),
     (["campaign", "run", "toy_lhs", "-o", "{tmp}/sim.h5", "--serial", "--resume"],
      "exists and is not a campaign's results (its format is 'fes-simulation')"),

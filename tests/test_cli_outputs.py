@@ -29,6 +29,8 @@ def places(tmp_path):
     (["simulate", "sc_ail_li_solid_jam", "--runs", "2", "--seed", "-1", "-o", "{t}/x.h5"], "got -1"),
     (["simulate", "sc_ail_li_solid_jam", "--duration", "1", "-o", "{t}/x.txt"], "give a name ending in .h5 or .hdf5"),
     (["identify", "b747", "--method", "sls", "-o", "{t}/x.txt"], "give a name ending in .h5 or .hdf5"),
+    (["identify", "b747", "--forgetting", "0.9"], "--forgetting applies to the sequential estimate (--method sls), "
+                                                  "not to --method ls"),
     (["simulate", "sc_ail_li_solid_jam", "--duration", "0.004", "-o", "{t}/x.h5"],
      "--duration 0.004 s is shorter than the scenario's base step (0.01 s)"),
     (["simulate", "sc_ail_li_solid_jam", "--duration", "1e9", "-o", "{t}/x.h5"], "more than this machine's"),

@@ -101,7 +101,7 @@ def _benchmark(args) -> int:
     else:
         cid, why = default_campaign(db)
     spec = CampaignSpec.from_db(db, cid)
-    if args.design or args.compare:
+    if args.design or args.compare or args.bus:
         spec = dataclasses.replace(spec, designs=designs_from_arguments(db, args.design or [], bus=args.bus,
                                                                         like=spec.designs, compare=args.compare))
     if not spec.designs:

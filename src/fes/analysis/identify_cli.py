@@ -36,9 +36,9 @@ def register(sub) -> None:
         "the aircraft record one of them links to (fes identify b747).")
     p.add_argument("case", help="identification record id, or the aircraft it identifies")
     p.add_argument("--method", choices=("ls", "sls"), default="ls", help="batch (ls, default) or sequential (sls)")
-    p.add_argument("--forgetting", type=float, default=1.0,
+    p.add_argument("--forgetting", type=float, default=None,
                    help="sls: forgetting factor per sample in (0, 1] (default 1: remember everything)")
-    p.add_argument("--tolerance", type=float, default=0.01,
+    p.add_argument("--tolerance", type=float, default=None,
                    help="sls: relative tolerance of the convergence time (default 0.01)")
     p.add_argument("--scenario", default=None, help="identify from this scenario instead of the case's")
     p.add_argument("--duration", type=float, default=None, help="simulated time in s (default: the scenario's)")
@@ -132,6 +132,13 @@ def _identify(args) -> int:
     from ..db import load
     from . import identification as ident
 
+    if args.method != "sls":
+        given = [o for o, v in (("--forgetting", args.forgetting), ("--tolerance", args.tolerance)) if v is not None]
+        if given:
+            raise UsageError(f"{' and '.join(given)} appl{'ies' if len(given) == 1 else 'y'} to the sequential "
+                             f"estimate (--method sls), not to --method {args.method}")
+    args.forgetting = 1.0 if args.forgetting is None else args.forgetting
+    args.tolerance = 0.01 if args.tolerance is None else args.tolerance
     if not (0 < args.forgetting <= 1):
         raise UsageError(f"--forgetting must be in (0, 1], got {args.forgetting}")
     if not args.tolerance > 0:

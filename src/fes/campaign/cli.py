@@ -94,7 +94,7 @@ def _run(args) -> int:
         absolute_paths_for_scheduler(args)
     db = load(args.db)
     campaign = args.campaign
-    if args.design or args.compare:
+    if args.design or args.compare or args.bus:
         import dataclasses
 
         from ..fdd.registry import designs_from_arguments

@@ -271,6 +271,8 @@ def designs_from_arguments(db, items, *, bus: str | None = None, like: tuple[str
 
     if compare and not items:
         raise UsageError("--compare scores the --design ones beside the campaign's own: give --design")
+    if bus is not None and not items:
+        raise UsageError("--bus names the bus a --design class reads: give --design, or leave --bus out")
     given_bus(bus, db)  # given, and wrong: refused whatever it would serve
     if bus is None:
         buses = {link.to for rid in like if rid in db for link in db[rid].role_links("bus")}
