@@ -28,7 +28,7 @@ def test_a_good_design_passes_every_check(bus):
     report = check(D.TrackingMonitor, bus)
     assert report.passed, report.render()
     names = [c.name for c in report.checks]
-    assert names == ["declarations", "bus signals", "settings", "reset", "shapes and dtypes", "finite outputs",
+    assert names == ["declarations", "bus signals", "settings", "reset", "steps and outputs", "finite outputs",
                      "determinism", "batch invariance", "in the engine", "time per step"]
     text = report.render()
     assert "verdict: PASS" in text and "bit-identical" in text and "x real time per run" in text
@@ -44,10 +44,10 @@ def test_other_good_designs_pass(cls, bus):
     (D.NoInputs, "declarations", "declares no inputs"),
     (D.ReadsHidden, "bus signals", "marks unreadable"),
     (D.ReadsMissing, "bus signals", "'nowhere.y', which is not on bus 'bus_fixture'"),
-    (D.RaisesLater, "shapes and dtypes", "step() raised ZeroDivisionError: gain table ran out"),
-    (D.Exits, "shapes and dtypes", "step() raised SystemExit: 0"),
-    (D.WrongShape, "shapes and dtypes", "residuals has shape (4, 2), expected (4, 1)"),
-    (D.WrongDtype, "shapes and dtypes", "residuals has dtype complex128"),
+    (D.RaisesLater, "steps and outputs", "step at t = 1 s raised ZeroDivisionError: gain table ran out"),
+    (D.Exits, "steps and outputs", "step at t = 0.12 s raised SystemExit: 0"),
+    (D.WrongShape, "steps and outputs", "residuals has shape (4, 2), expected (4, 1)"),
+    (D.WrongDtype, "steps and outputs", "residuals has dtype complex128"),
     (D.NaNInOneRun, "finite outputs", "residuals[0] is nan in run 3 at t = 0.5 s (1 of 4 runs)"),
     (D.AlarmNotBinary, "finite outputs", "alarms[0] is 0.5"),
     (D.MixesRuns, "batch invariance", "the design mixes runs"),

@@ -30,7 +30,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "check-design", help="run the conformance suite on a design; exit 0 pass, 1 fail, 2 usage error",
         description="Check that a design keeps the design API's promises: declared signals on the bus and "
-        "readable, shapes and dtypes, no NaN on nominal runs, batch invariance, determinism, the same results "
+        "readable, steps that do not raise and return the declared shapes and dtypes, no NaN on nominal runs, batch invariance, determinism, the same results "
         "as a block in the engine, time per step. DESIGN is a design record of the database (fdd.design, "
         "fdd.design.*, fdd.statespace), a registered design name, module:Class or path/to/file.py:Class. Its "
         "inputs come from --scenario (simulated), --replay (a fes simulate file) or, by default, smooth "

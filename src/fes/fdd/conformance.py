@@ -10,8 +10,8 @@ settings
     the record's settings are declared by the design, with the dimension the design gives them;
 reset
     ``reset`` accepts a batch;
-shapes and dtypes
-    every ``step`` returns the declared arrays, float or bool, of shape (n_runs, n);
+steps and outputs
+    every ``step`` returns, without raising, the declared arrays, float or bool, of shape (n_runs, n);
 finite outputs
     no NaN or Inf in residuals, alarms or estimates, and alarms 0 or 1, on the runs given (nominal runs of a
     scenario, a simulation file, or synthetic signals);
@@ -330,7 +330,10 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         for k, t in enumerate(traces.time):
             u = np.ascontiguousarray(traces.values[rows, k, :])
             t0 = _time.perf_counter()
-            out = d.step(float(t), u)
+            try:
+                out = d.step(float(t), u)
+            except DESIGN_ERRORS as exc:  # (the sample it failed at: a design may fail only later in a flight)
+                return f"step at t = {t:g} s raised {raised(exc)}"
             if timed is not None:
                 timed.append(_time.perf_counter() - t0)
             res, alarms, est, bad, problem = check_outputs(out, len(rows), n_res, n_alarm, n_est)
@@ -351,12 +354,12 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     try:
         ref = run(design, all_rows, timed)
     except DESIGN_ERRORS as exc:
-        report.add("shapes and dtypes", FAIL, f"step() raised {raised(exc)}")
+        report.add("steps and outputs", FAIL, f"reset() raised {raised(exc)}")
         return report
     if isinstance(ref, str):
-        report.add("shapes and dtypes", FAIL, ref)
+        report.add("steps and outputs", FAIL, ref)
         return report
-    report.add("shapes and dtypes", PASS, f"residuals ({n}, {n_res}), alarms ({n}, {n_alarm})"
+    report.add("steps and outputs", PASS, f"residuals ({n}, {n_res}), alarms ({n}, {n_alarm})"
                + (f", estimates ({n}, {n_est})" if n_est else "") + f" at each of {len(traces.time)} samples")
     R, A, E = ref
     bad = []
