@@ -164,6 +164,24 @@ def test_unreadable_files(tmp_path):
         load_statespace(tmp_path / "t.npz")
 
 
+def test_validate_reads_each_filter_file_and_names_the_record(tmp_path):
+    """fes validate finds a missing or malformed filter file, or a record that does not fit its filter, at the
+    record, before anything flies; a record that fits passes."""
+    from fes.fdd.statespace import record_problems
+
+    good = write("npz", tmp_path / "good", control.c2d(control.ss(A, B, C, D), 0.02), ts=0.02)
+    assert record_problems(fixture_db(record_file(tmp_path, good, threshold="1"))) == []
+    bad = tmp_path / "bad.npz"
+    bad.write_text("A = [1]")
+    problems = record_problems(fixture_db(record_file(tmp_path, bad, threshold="1")))
+    assert [p.location.line for p in problems] == [4]
+    assert "design record 'f_test'" in problems[0].message and "not a .npz file" in problems[0].message
+    gone = record_problems(fixture_db(record_file(tmp_path, tmp_path / "gone.npz", threshold="1")))
+    assert "gone.npz: no such state-space file" in gone[0].message
+    slower = record_problems(fixture_db(record_file(tmp_path, good, threshold="1", sample_time="0.04")))
+    assert "the filter is discrete at 0.02 s, the design samples at 0.04 s" in slower[0].message
+
+
 def test_record_problems_are_reported_at_assembly(tmp_path):
     sys_c = control.ss(A, B, C, D)
     path = write("npz", tmp_path / "filter", sys_c)

@@ -63,11 +63,13 @@ def _load(paths):
 
 
 def cmd_validate(args) -> int:
+    from ..fdd.statespace import record_problems
     from ..graph.assemble import scenario_problems
 
     try:
         database = _load([*args.paths, *args.db])
-        problems = scenario_problems(database)  # the scenarios as wholes, once every record holds
+        # the scenarios as wholes, and the state-space designs' filter files, once every record holds
+        problems = scenario_problems(database) + record_problems(database)
     except DatabaseError as exc:
         problems = exc.problems
     if problems:

@@ -447,3 +447,23 @@ class StateSpaceDesignBlock(DesignBlock):
             return design
         except UsageError as exc:
             raise AssemblyError.single(f"design record {ctx.name!r}: {exc.message}") from None
+
+
+def record_problems(db) -> list:
+    """What ``fes validate`` finds wrong with the database's ``fdd.statespace`` records before anything flies:
+    a filter file missing, unreadable or malformed, or one the record's names and sample time do not fit (the
+    records' nominal values; :class:`~fes.errors.Problem` at each record)."""
+    from types import SimpleNamespace
+
+    from ..errors import Problem
+
+    out = []
+    for rec in db.of_type(StateSpaceDesignBlock.type_name):
+        params = Params({name: p.value for name, p in rec.parameters.items()})
+        try:
+            StateSpaceDesignBlock.make_design(params, SimpleNamespace(name=rec.id, location=rec.location)).close()
+        except AssemblyError as exc:
+            out.extend(Problem(rec.location, p.message, "file") for p in exc.problems)
+        except UsageError as exc:
+            out.append(Problem(rec.location, exc.message, "file"))
+    return out
