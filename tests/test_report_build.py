@@ -221,3 +221,15 @@ def test_the_paper_s_pseudo_linear_numbers_stand_beside_linear_plants_only(tmp_p
     by_case = {r[1]: r for r in rows}
     assert any_paper and set(by_case) == {"solid (pl)", "nl"}
     assert by_case["solid (pl)"][-4] == "0.8996" and by_case["nl"][-4:] == ["-"] * 4
+
+
+def test_no_empty_detection_figures_for_a_fault_no_design_addresses(tmp_path):
+    """A scenario whose fault no design addresses has no detection time to plot: no sweep, no robustness figure
+    (they were blank axes); a design that addresses it gets both."""
+    params = {"f_jam.position": np.array([0.01, 0.02, 0.03]), "rcam.mass": np.array([1.0e5, 1.1e5, 1.2e5])}
+    sc = scenario("s", 3, members=[actuator(), fault("f_jam", position=0.02)], parameters=params,
+                  requirements=[requirement(detection_window=5.0)])
+    lateral = assess(write_results(tmp_path / "z.h5", [sc], [design("lat", ("jam.act_z",))]))
+    assert figs.sweep(lateral, "s") is None and figs.robustness(lateral, "s") is None
+    both = assess(write_results(tmp_path / "x.h5", [sc], [design("mon", ("jam.act_x",))], pulse(0, 11.0)))
+    assert figs.sweep(both, "s") is not None and figs.robustness(both, "s") is not None

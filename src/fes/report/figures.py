@@ -239,7 +239,7 @@ def sweep(a: Assessment, scenario: str) -> Figure | None:
     """Detection time against each varying parameter of the scenario's faults (a fault-size sweep, or a phase,
     a direction); missed runs as crosses."""
     names = _fault_parameters(a, scenario)
-    if not names or not a.context.faulty[np.asarray(a.results.scenarios[scenario].runs)].any():
+    if not names or not _addressed(a, scenario):
         return None
     col = colours(a)
     fig = _figure(8, 3.2 * len(names))
@@ -288,12 +288,20 @@ def missing_categories(a: Assessment, scenario: str) -> list[str]:
     return [c for c, _, _ in CATEGORIES[:4] if c not in have]
 
 
-def robustness(a: Assessment, scenario: str) -> Figure | None:
-    """Detection time (faulty scenario) or false alarms (fault-free) against each uncertain parameter."""
-    params = robustness_parameters(a, scenario)
-    if not params:
-        return None
+def _addressed(a: Assessment, scenario: str) -> bool:
+    """Whether some design addresses a fault of the scenario in one of its scored runs (else there is no
+    detection time to plot)."""
+    return any(((dr.scenario == scenario) & dr.addressed).any() for dr in a.runs.values())
+
+
+def robustness(a: Assessment, scenario: str, limit: int = 6) -> Figure | None:
+    """Detection time (faulty scenario) or false alarms (fault-free) against each uncertain parameter, the first
+    ``limit`` in :func:`robustness_parameters`' order (the title says how many there are)."""
+    every = robustness_parameters(a, scenario, limit=10 ** 6)
+    params = every[:limit]
     faulty = bool(a.context.faulty[np.asarray(a.results.scenarios[scenario].runs)].any())
+    if not params or (faulty and not _addressed(a, scenario)):
+        return None
     col = colours(a)
     n = len(params)
     ncols = 2 if n > 1 else 1
@@ -308,7 +316,8 @@ def robustness(a: Assessment, scenario: str) -> Figure | None:
     _legend(axes[0])
     what = "detection time (x: missed)" if faulty else "false alarms per run"
     missing = missing_categories(a, scenario)
-    fig.suptitle(f"{scenario}: {what} against the uncertain parameters"
+    shown = "" if len(params) == len(every) else f" (the first {len(params)} of {len(every)})"
+    fig.suptitle(f"{scenario}: {what} against the uncertain parameters{shown}"
                  + (f"\n(not varied in this campaign: {', '.join(missing)})" if missing else ""), fontsize=10)
     return fig
 
