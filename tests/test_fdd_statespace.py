@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import scipy.io
 
-from fdd_support import fixture_db, run_scenario, write_mat73
+from fdd_support import CATALOGUE, FIXTURE, fixture_db, run_scenario, write_mat73
 from fes.errors import AssemblyError, UsageError
 from fes.fdd import StateSpaceFilter, load_statespace, save_statespace
 
@@ -272,3 +272,18 @@ def test_a_worker_without_the_filter_file_reads_the_driver_s_copy(tmp_path, monk
     files.install(sent)
     blk, _ = simulate(tmp_path, path, duration=0.1, sample_time="0.02")
     np.testing.assert_allclose(blk.design.filter.C, C)
+
+
+def test_check_design_fails_a_filter_whose_residuals_grow_without_bound(tmp_path, capsys):
+    """A = 1.5 I (discrete): every residual diverges whatever the inputs; a stable filter passes the check."""
+    from fes.cli import main
+
+    unstable = write("npz", tmp_path / "unstable", control.ss(1.5 * np.eye(2), B, C, D, 0.02), ts=0.02)
+    db = record_file(tmp_path, unstable, threshold="1")
+    code = main(["check-design", "f_test", "--db", str(CATALOGUE), "--db", str(FIXTURE), "--db", str(db)])
+    out = capsys.readouterr().out
+    assert code == 1 and "FAIL  filter stability" in out and "largest eigenvalue is 1.5 in modulus" in out
+    stable = write("npz", tmp_path / "stable", control.c2d(control.ss(A, B, C, D), 0.02), ts=0.02)
+    db = record_file(tmp_path, stable, threshold="1")
+    assert main(["check-design", "f_test", "--db", str(CATALOGUE), "--db", str(FIXTURE), "--db", str(db)]) == 0
+    assert "PASS  filter stability" in capsys.readouterr().out

@@ -237,6 +237,25 @@ def check_design(subject: Subject, traces: InputTraces | None = None, *, n_runs:
         design.close()
 
 
+def _filter_stability(report, design) -> None:
+    """A state-space design's filter (discrete, at the design's sample time): an eigenvalue outside the unit
+    circle makes its residuals grow without bound, whatever the inputs (a FAIL); one on it (an integrator) lets
+    them drift (noted)."""
+    from .statespace import StateSpaceDesign
+
+    if not isinstance(design, StateSpaceDesign) or not design.filter.n_states:
+        return
+    radius = float(np.max(np.abs(np.linalg.eigvals(design.filter.A))))
+    if radius > 1.0 + 1e-9:
+        report.add("filter stability", FAIL, f"the filter's largest eigenvalue is {radius:.6g} in modulus, outside "
+                   "the unit circle: its residuals grow without bound")
+    elif radius > 1.0 - 1e-9:
+        report.add("filter stability", INFO, "an eigenvalue on the unit circle (an integrator): its residuals may "
+                   "drift with the inputs' offsets")
+    else:
+        report.add("filter stability", PASS, f"eigenvalues within the unit circle (largest modulus {radius:.4g})")
+
+
 def _alarm_classes(report, design, words, targets) -> None:
     """An alarm class on a record the database does not have fails (a typo: no fault is ever isolated to it);
     one whose fault word names no fault mode of the database is noted: its alarms detect, but none counts as a
@@ -313,6 +332,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     settings = block.settings
     report.add("settings", PASS, (", ".join(f"{k} = {_fmt(v)}" for k, v in settings.items()) or "(none)"))
     report.inputs = traces.source
+    _filter_stability(report, design)
 
     def ctx_for(rows) -> DesignContext:
         return DesignContext(subject.record_id, len(rows), float(design.sample_time), seed=seed,
@@ -545,7 +565,8 @@ def _engine_check(subject, design, traces, runs, seed, ref):
     got_r = res[log[0]].astype(float)
     got_a = res[log[1]].astype(float)
     T = min(got_r.shape[1], R.shape[1])
-    r32 = R[:, :T].astype(np.float32).astype(float)
+    with np.errstate(over="ignore"):  # as the engine logs them (a value beyond float32's range is inf there too)
+        r32 = R[:, :T].astype(np.float32).astype(float)
     if not (np.array_equal(got_a[:, :T], A[:, :T]) and np.allclose(got_r[:, :T], r32, rtol=1e-6, atol=0,
                                                                     equal_nan=True)):
         return name, FAIL, ("as a block in a graph it gives other outputs than called directly (does it keep "
