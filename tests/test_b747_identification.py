@@ -187,7 +187,7 @@ def test_a_flight_without_excitation_holds_its_trim_and_tells_nothing(capsys, tm
     (["identify", "nothing_here"], "no record 'nothing_here'"),
     (["identify", "act_b747_elevator"], "no identification case links to 'act_b747_elevator'"),
     (["identify", "b747", "--method", "ls", "-o", "x.h5"], "--output writes the estimates' histories"),
-    (["identify", "b747", "--forgetting", "1.5"], "--forgetting must be in (0, 1]"),
+    (["identify", "b747", "--method", "sls", "--forgetting", "1.5"], "--forgetting must be in (0, 1]"),
 ])
 def test_bad_input_is_a_message_and_exit_code_2(capsys, args, message):
     assert main(args) == 2

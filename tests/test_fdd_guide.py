@@ -46,8 +46,7 @@ def test_the_guides_design_type_and_tuned_record_load_and_assemble(tmp_path):
     xml = next(b for b in blocks("xml") if "fdd.design.jam_monitor" in b)
     (tmp_path / "my_monitor.py").write_text(blocks("python")[0])
     (tmp_path / "bus.xml").write_text(BUS)
-    (tmp_path / "tuned.xml").write_text('<?xml version="1.0" encoding="UTF-8"?>\n<fesdb xmlns="urn:fes:fesdb:1" '
-                                        f'format="1.0" revision="t">\n{xml}</fesdb>\n')
+    (tmp_path / "tuned.xml").write_text(xml.lstrip())  # a whole file, as the guide shows it
     db = load([*_catalogue_files(), tmp_path / "bus.xml", tmp_path / "tuned.xml"])
     rec = db["jam_monitor_tuned"]
     assert float(rec["threshold"]) == np.deg2rad(0.35)

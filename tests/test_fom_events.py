@@ -278,9 +278,13 @@ def test_bad_files_are_clear_errors(tmp_path):
     with pytest.raises(ResultsError, match="not a FES campaign results file"):
         load(tmp_path / "other.h5")
     with h5py.File(tmp_path / "partial.h5", "w") as f:
-        f.attrs.update(format="fes-results", complete=False)
+        f.attrs.update(format="fes-results", format_version="1", complete=False)
     with pytest.raises(ResultsError, match="not complete"):
         load(tmp_path / "partial.h5")
+    with h5py.File(tmp_path / "newer.h5", "w") as f:
+        f.attrs.update(format="fes-results", format_version="2", complete=True)
+    with pytest.raises(ResultsError, match="results of format version '2', which this FES does not read"):
+        load(tmp_path / "newer.h5")
 
 
 def test_edges_exactly_at_the_masking_time(tmp_path):
