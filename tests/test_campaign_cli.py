@@ -233,3 +233,28 @@ def test_an_interruption_before_any_chunk_finished_says_none_is_kept(tmp_path, c
     (parts / "chunk-000000.h5").write_bytes(b"")
     stopped("fes campaign run", KeyboardInterrupt(), parts, "run it again with --resume")
     assert f"the finished chunks are kept in {parts}" in capsys.readouterr().err
+
+
+def test_a_plugin_block_s_code_is_part_of_the_campaign_s_fingerprint(tmp_path):
+    """Results of a campaign are not taken again (--resume, fes benchmark's reuse) once the code of a plugin
+    block it flies has changed: the fingerprint hashes the files of the block classes FES does not ship (the
+    plugin's module and those it imported beside it), as it hashes a design's."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from fes.campaign.runner import _plugin_hashes
+    from fes.campaign.worker import import_plugins
+    from fes.files import digest
+    from fes.graph.block import BlockContext, Params, block_class
+
+    (tmp_path / "gain_table.py").write_text("GAIN = 2.0\n")
+    plugin = tmp_path / "fingerprinted.py"
+    plugin.write_text("from fes.graph.block import Block, register_block\nfrom gain_table import GAIN\n\n\n"
+                      "@register_block\nclass Doubled(Block):\n    type_name = 'test.fingerprinted'\n")
+    import_plugins([str(plugin)])
+    blocks = {"b": block_class("test.fingerprinted")(Params(), BlockContext("b", 1, 0.01)),
+              "c": block_class("source.constant")(Params({"value": np.zeros(1)}), BlockContext("c", 1, 0.01))}
+    # FES's own blocks are the installed version's, which the provenance names: not hashed
+    assert _plugin_hashes([SimpleNamespace(blocks=blocks)]) == {
+        "test.fingerprinted": [digest(plugin), digest(tmp_path / "gain_table.py")]}

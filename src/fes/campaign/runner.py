@@ -169,6 +169,30 @@ def _source_hashes(block) -> list[str]:
     return out
 
 
+def _plugin_hashes(graphs) -> dict[str, list[str]]:
+    """Block type -> SHA-256 of the files of each block class in ``graphs`` that FES does not ship (a plugin's
+    module and the modules it imported from its folder): the runs are not the same once one has changed."""
+    from .. import __file__ as fes_init
+    from ..fdd.api import source_file
+    from ..files import digest, imported_beside
+
+    ours = Path(fes_init).resolve().parent
+    out: dict[str, list[str]] = {}
+    for graph in graphs:
+        for b in graph.blocks.values():
+            f = source_file(type(b))
+            if f is None or is_design(b) or b.type_name in out or Path(f).resolve().is_relative_to(ours):
+                continue
+            hashes = []
+            for g in dict.fromkeys([Path(f), *imported_beside(f)]):
+                try:
+                    hashes.append(digest(g))
+                except OSError:  # a file gone since it was imported: its name stands in
+                    hashes.append(str(g))
+            out[b.type_name] = hashes
+    return out
+
+
 def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     """Probe the scenarios and lay out every run and chunk of ``spec``."""
     from ..db import sampling
@@ -257,6 +281,8 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     h.update(db.content_hash.encode())
     h.update(json.dumps([[g.designs, g.closed_loop] for g in groups]).encode())
     h.update(json.dumps(code, sort_keys=True).encode())  # a design's code or filter file edited: not the same runs
+    # a plugin block's code edited: not the same runs either
+    h.update(json.dumps(_plugin_hashes(a.graph for a in probes.values()), sort_keys=True).encode())
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
     h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
