@@ -18,7 +18,7 @@ CLI_DB = [a for p in DB_PATHS for a in ("--db", p)] + ["--plugin", PLUGIN]
 
 @lru_cache(maxsize=1)
 def toy_db():
-    from fes.campaign.worker import import_plugins
+    from fes.plugins import import_plugins
     from fes.db import load
 
     import_plugins([PLUGIN])

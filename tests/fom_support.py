@@ -167,7 +167,7 @@ def pulse(run, on, off=None, design=0, alarm=0):
 
 @lru_cache(maxsize=1)
 def toy_db():
-    from fes.campaign.worker import import_plugins
+    from fes.plugins import import_plugins
     from fes.db import load
 
     import_plugins([TOY_BLOCKS])

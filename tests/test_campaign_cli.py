@@ -194,7 +194,7 @@ def test_dask_is_imported_only_when_asked():
 def test_a_plugin_changed_since_this_process_imported_it_is_refused(tmp_path):
     """A long-lived process (a Dask worker) keeps the blocks a plugin registered; an edited plugin is refused
     rather than silently run with its old code."""
-    from fes.campaign.worker import import_plugins
+    from fes.plugins import import_plugins
     from fes.errors import FesError
 
     plugin = tmp_path / "counter.py"
@@ -244,7 +244,7 @@ def test_a_plugin_block_s_code_is_part_of_the_campaign_s_fingerprint(tmp_path):
     import numpy as np
 
     from fes.campaign.runner import _plugin_hashes
-    from fes.campaign.worker import import_plugins
+    from fes.plugins import import_plugins
     from fes.files import digest
     from fes.graph.block import BlockContext, Params, block_class
 
@@ -258,3 +258,17 @@ def test_a_plugin_block_s_code_is_part_of_the_campaign_s_fingerprint(tmp_path):
     # FES's own blocks are the installed version's, which the provenance names: not hashed
     assert _plugin_hashes([SimpleNamespace(blocks=blocks)]) == {
         "test.fingerprinted": [digest(plugin), digest(tmp_path / "gain_table.py")]}
+
+
+def test_simulate_takes_the_plugins_a_campaign_takes(tmp_path):
+    """A maintainer's new block flies with fes simulate --plugin (in a fresh process, which has no block of the
+    plugin's yet); without it, the message says what is missing."""
+    run = lambda *argv: subprocess.run([sys.executable, "-c", "import sys; from fes.cli import main; "  # noqa: E731
+                                        "sys.exit(main(sys.argv[1:]))", *argv], capture_output=True, text=True)
+    db = [a for a in CLI_DB if a != "--plugin" and not a.endswith(".py")]
+    bare = run("simulate", "toy_base", *db, "-o", str(tmp_path / "bare.h5"), "--quiet")
+    assert bare.returncode == 2 and "for which no block is registered" in bare.stderr, bare.stderr
+    assert "a type a plugin implements? (--plugin FILE.py)" in bare.stderr and "Traceback" not in bare.stderr
+    flown = run("simulate", "toy_base", *CLI_DB, "-o", str(tmp_path / "toy.h5"), "--quiet")
+    assert flown.returncode == 0, flown.stderr
+    assert read_simulation(tmp_path / "toy.h5").signal("plant.y").shape == (1, 41)

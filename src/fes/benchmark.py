@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .db.cli import add_db_option
 from .errors import FesError, UsageError
+from .plugins import add_plugin_option
 
 #: campaign ids ``fes benchmark`` looks for first, in this order
 DEFAULT_CAMPAIGN_IDS = ("benchmark", "assessment", "default_assessment")
@@ -67,8 +68,7 @@ def register(sub) -> None:
                    help="simulate on a Dask LocalCluster of N worker processes (needs fes[dask])")
     p.add_argument("-o", "--output", default="fes-report", metavar="DIR", help="folder to write (default fes-report)")
     add_db_option(p)
-    p.add_argument("--plugin", action="append", default=[], metavar="MODULE|FILE.py",
-                   help="import this module or file first (designs or blocks that are not installed; repeatable)")
+    add_plugin_option(p, workers=True)
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     add_strict_option(p)
     p.set_defaults(func=_benchmark)
@@ -80,7 +80,7 @@ def _benchmark(args) -> int:
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
     from .campaign.store import design_failure_lines, parts_dir
-    from .campaign.worker import import_plugins
+    from .plugins import import_plugins
     from .db import load
     from .fdd.registry import designs_from_arguments
     from .fom.assessment import assess

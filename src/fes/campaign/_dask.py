@@ -41,7 +41,7 @@ class CampaignPayload(WorkerPlugin):
         from .. import __version__, files
         from ..errors import FesError
         from ..graph.block import registered_types
-        from .worker import import_plugins
+        from ..plugins import import_plugins
 
         where = f"on the Dask worker {socket.gethostname()} (working directory {os.getcwd()})"
         if __version__ != self.version:  # the same campaign gives the same bits only with the same FES

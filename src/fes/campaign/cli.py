@@ -9,12 +9,7 @@ from pathlib import Path
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
 from ..paths import HDF5_SUFFIXES, output_file
-
-
-def _plugin_option(p) -> None:
-    p.add_argument("--plugin", action="append", default=[], metavar="MODULE|FILE.py",
-                   help="import this module or file first, in the driver and every worker (blocks or designs "
-                        "that are not installed; repeatable)")
+from ..plugins import add_plugin_option
 
 
 def register(sub) -> None:
@@ -47,7 +42,7 @@ def register(sub) -> None:
     add_strict_option(r)
     add_design_arguments(r)
     add_db_option(r)
-    _plugin_option(r)
+    add_plugin_option(r, workers=True)
     r.set_defaults(func=_run)
 
     ls = csub.add_parser("list", help="list the campaigns of the database",
@@ -73,7 +68,7 @@ def register(sub) -> None:
     rp.add_argument("-o", "--output", default=None,
                     help="write the replayed traces to a simulation file (fes plot reads it)")
     add_db_option(rp)
-    _plugin_option(rp)
+    add_plugin_option(rp)
     rp.set_defaults(func=_replay)
 
 

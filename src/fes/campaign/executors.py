@@ -122,7 +122,7 @@ class SerialExecutor(Executor):
     name = "serial"
 
     def start(self, payload: WorkerPayload) -> None:
-        from .worker import import_plugins
+        from ..plugins import import_plugins
 
         import_plugins(payload.plugins)
         self._db = payload.db
@@ -143,7 +143,8 @@ def _process_main(conn) -> None:
         payload: WorkerPayload = pickle.loads(conn.recv_bytes())
         from ..graph.block import registered_types
         from .warmup import WarmUp, warm
-        from .worker import import_plugins, run_task, worker_label
+        from ..plugins import import_plugins
+        from .worker import run_task, worker_label
 
         import_plugins(payload.plugins)
         registered_types()  # import every block module now, while the driver is still planning

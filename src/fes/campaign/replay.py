@@ -18,7 +18,8 @@ import numpy as np
 
 from ..errors import AssemblyError, FesError
 from .store import ResultsFile
-from .worker import ChunkResult, ChunkTask, import_plugins, simulate_chunk
+from ..plugins import import_plugins
+from .worker import ChunkResult, ChunkTask, simulate_chunk
 
 
 @dataclass

@@ -35,7 +35,8 @@ from .chunks import Group, Layout, layout
 from .executors import Executor, WorkerPayload, make_executor
 from .spec import CampaignError, CampaignSpec, record_to_dict
 from .store import FORMAT, PartsFolder, ShardInfo, driving, merge, parts_dir, write_shard
-from .worker import ChunkTask, design_info, import_plugins, is_design, sampled_ids
+from ..plugins import import_plugins
+from .worker import ChunkTask, design_info, is_design, sampled_ids
 
 #: packages whose versions a results file records
 PACKAGES = ("numpy", "scipy", "h5py", "control", "slycot", "lxml", "xmlschema", "dask", "distributed")

@@ -25,11 +25,10 @@ import time
 import traceback
 import zlib
 from dataclasses import dataclass, field, replace
-from typing import Sequence
 
 import numpy as np
 
-from ..errors import FesError, raised
+from ..errors import FesError
 
 OK, DIVERGED, FAILED = "ok", "diverged", "failed"
 
@@ -488,49 +487,3 @@ def run_task(db, task: ChunkTask) -> ChunkResult:
         return ChunkResult.failed(task, describe_exception(exc), worker=worker_label())
 
 
-#: module name -> the SHA-256 of the plugin file it was imported from
-_PLUGIN_DIGESTS: dict[str, str] = {}
-
-
-def import_plugins(plugins: Sequence[str]) -> None:
-    """Import modules (``package.module``) or files (``path/to/blocks.py``) that register blocks or designs.
-
-    Importing a file twice gives the same module (named after its resolved path), so its blocks register once.
-    The modules beside a file import by name (:func:`fes.files.search_beside`).
-    """
-    import hashlib
-    import importlib
-    import importlib.util
-    import sys
-
-    from .. import files
-    from ..fdd.registry import is_file_spec
-
-    for item in plugins:
-        if is_file_spec(item):
-            path = os.path.realpath(item)
-            source = files.local(path)  # (a Dask worker elsewhere: the driver's copy)
-            if not source.is_file():
-                raise FesError(f"plugin {item!r}: no such file")
-            name = "fes_plugin_" + hashlib.sha1(path.encode()).hexdigest()[:12]  # the driver's name everywhere
-            digest = files.digest(source)
-            if name in sys.modules:
-                if _PLUGIN_DIGESTS.get(name, digest) != digest:  # its blocks are registered: no second import
-                    raise FesError(f"plugin {item!r} has changed since this process imported it; restart it "
-                                   "(a Dask worker keeps the modules it imported)")
-                continue
-            _PLUGIN_DIGESTS[name] = digest
-            files.search_beside(source)  # its sibling modules import by name
-            spec = importlib.util.spec_from_file_location(name, source)
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[name] = module
-            try:
-                spec.loader.exec_module(module)
-            except Exception as exc:  # noqa: BLE001 - the plugin's own error, at its line, without our traceback
-                del sys.modules[name]
-                raise FesError(f"plugin {item!r}: importing it raised {raised(exc)}") from None
-        else:
-            try:
-                importlib.import_module(item)
-            except ImportError as exc:
-                raise FesError(f"plugin {item!r} cannot be imported: {exc}") from None

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..db.cli import add_db_option
 from ..errors import FesError, UsageError
+from ..plugins import add_plugin_option, import_plugins
 
 
 def register(sub) -> None:
@@ -51,6 +52,7 @@ def register(sub) -> None:
                    help="a setting of the design (repeatable), e.g. --set threshold=0.5deg")
     p.add_argument("--isolate", action="store_true", help="run the design in a separate process")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    add_plugin_option(p)
     p.set_defaults(func=_check)
 
 
@@ -121,6 +123,7 @@ def _check(args) -> int:
         raise UsageError(f"--seed must be a whole number from 0 to {MAX_SEED - 1}, got {args.seed}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be a positive number of seconds, got {args.duration:g}")
+    import_plugins(args.plugin)
     db = _database(args.db)
     subject, record = _subject(args, db)
     if db is not None:

@@ -353,7 +353,8 @@ def assemble(
             attached.setdefault(targets[0].to, []).append(rec)
         else:
             problems.add(rec.location, f"record {rid!r} has type {rec.type!r}, for which no block is registered "
-                         "(and it has no target to attach to)", "type")
+                         "(and it has no target to attach to): a type a plugin implements? (--plugin FILE.py)",
+                         "type")
     for target, recs in attached.items():
         if target not in block_ids:
             for rec in recs:
@@ -471,7 +472,11 @@ def _wires(db: Database, scenario: Scenario, block_ids: list[str], problems: Pro
         wires[(blk, port)] = (to, scenario.location)
     for (blk, port), (to, where) in wires.items():
         src = to.split(".", 1)[0]
-        if src not in members:
+        if src in scenario.members and src not in members:  # attached to its target, for want of a block class
+            problems.add(where, f"input {blk}.{port} is linked to {to!r}, but no block is registered for the type "
+                         f"of record {src!r} ({db[src].type}), which has no outputs then: a type a plugin "
+                         "implements? (--plugin FILE.py)", "link")
+        elif src not in members:
             problems.add(where, f"input {blk}.{port} is linked to {to!r}, but record {src!r} is not a member of "
                          f"scenario {scenario.id!r}", "link")
     return wires

@@ -11,6 +11,7 @@ from pathlib import Path
 from ..db.cli import add_db_option
 from ..errors import AssemblyError, FesError, UsageError
 from ..paths import HDF5_SUFFIXES, output_file
+from ..plugins import add_plugin_option, import_plugins
 
 
 def register(sub) -> None:
@@ -25,6 +26,7 @@ def register(sub) -> None:
                    help="signals block.port to log (default: the scenario's list; glob patterns allowed)")
     p.add_argument("--decimation", type=int, default=None, help="log every Nth base step")
     add_db_option(p)
+    add_plugin_option(p)
     p.add_argument("-o", "--output", required=True, help="output HDF5 file")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.set_defaults(func=_simulate)
@@ -47,6 +49,7 @@ def _simulate(args) -> int:
     from .io import write_simulation
 
     output_file(args.output, suffixes=HDF5_SUFFIXES)
+    import_plugins(args.plugin)
     db = load(args.db)
     runs = args.runs
     if runs is not None and runs < 1:
