@@ -508,7 +508,8 @@ def register_block(cls: type[Block]) -> type[Block]:
         raise TypeError(f"{cls.__name__} has no type_name")
     existing = _REGISTRY.get(cls.type_name)
     if existing is not None and existing is not cls:
-        raise TypeError(f"record type {cls.type_name!r} is already implemented by {existing.__qualname__}")
+        raise TypeError(f"record type {cls.type_name!r} is already implemented by "
+                        f"{existing.__module__}.{existing.__qualname__}; give {cls.__qualname__} a type of its own")
     _REGISTRY[cls.type_name] = cls
     return cls
 
