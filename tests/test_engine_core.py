@@ -312,3 +312,24 @@ def test_a_graph_run_twice_flies_the_same_runs(kernel_mode):
     assert asm.graph.blocks["turb_moderate"].intensity != "none"
     for name in names:
         np.testing.assert_array_equal(again.signals[name], first.signals[name], err_msg=name)
+
+
+class RaisesLater(Clock):
+    """A block of a user's file (a plugin's, as this test file is to FES) that raises from t = 0.05 s."""
+
+    type_name = "t.raises_later"
+
+    def output(self, t, x, z, u):
+        if t >= 0.05 - 1e-12:
+            raise ZeroDivisionError("gain table ran out")
+        return super().output(t, x, z, u)
+
+
+def test_a_block_of_a_user_s_file_that_raises_is_named_with_its_line_and_the_time():
+    """A plugin's bug is the user's to mend: the block, the exception at the plugin's line and the time, not a
+    traceback through the engine (FES's own code still gives its traceback, as a bug)."""
+    g = Graph(0.01)
+    g.add(RaisesLater(Params(), ctx("late")))
+    with pytest.raises(BlockError, match=r"block 'late' \(t.raises_later\) raised ZeroDivisionError: gain table "
+                                         r"ran out \(test_engine_core.py, line \d+\) at t = 0.05 s"):
+        Engine(g).run(1.0, log=["late.t"])

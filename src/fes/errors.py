@@ -133,18 +133,33 @@ def raised(exc: BaseException) -> str:
     """``Type: message (file.py, line N)`` for an exception raised in a user's code (a design, a plugin): the
     line is the innermost one of the traceback outside FES, the Python library and the installed packages
     (for a syntax error, the line it names), so that the message points into the user's own file."""
-    import sysconfig
-    import traceback
     from pathlib import Path
 
     text = str(exc).strip().splitlines()
     head = f"{type(exc).__name__}: {text[0][:300]}" if text else type(exc).__name__
     if isinstance(exc, SyntaxError) and exc.filename:
         return f"{type(exc).__name__}: {exc.msg} ({Path(exc.filename).name}, line {exc.lineno})"
+    frame = _user_frame(exc)
+    return head if frame is None else f"{head} ({Path(frame.filename).name}, line {frame.lineno})"
+
+
+def from_user_code(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised in a user's code (a plugin's block, a design: a frame of its traceback is in a
+    file outside FES, the Python library and the installed packages), not in FES's own (a bug, with its
+    traceback)."""
+    return _user_frame(exc) is not None
+
+
+def _user_frame(exc: BaseException):
+    """The innermost frame of ``exc``'s traceback in a user's file, or None."""
+    import sysconfig
+    import traceback
+    from pathlib import Path
+
     ours = Path(__file__).resolve().parent
     theirs = {Path(sysconfig.get_paths()[k]).resolve() for k in ("stdlib", "purelib", "platlib")}
     for frame in reversed(traceback.extract_tb(exc.__traceback__)):
         f = Path(frame.filename)
         if f.is_file() and not any(f.resolve().is_relative_to(d) for d in (ours, *theirs)):
-            return f"{head} ({f.name}, line {frame.lineno})"
-    return head
+            return frame
+    return None

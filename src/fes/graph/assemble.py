@@ -24,7 +24,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 
 from ..db.model import Database, Record
-from ..errors import AssemblyError, FesError, Location, Problem, ProblemList
+from ..errors import AssemblyError, FesError, Location, Problem, ProblemList, from_user_code, raised
 from .block import Block, BlockContext, Params, block_class
 from .graph import Graph
 
@@ -425,6 +425,11 @@ def assemble(
             block: Block = block_class(rec.type)(params_of(rec), ctx)
         except FesError as exc:
             problems.add(rec.location, f"record {rid!r} ({rec.type}): {exc.message}", "parameter")
+            continue
+        except Exception as exc:  # a plugin's block: its file and line (in FES's own, a bug with its traceback)
+            if not from_user_code(exc):
+                raise
+            problems.add(rec.location, f"record {rid!r} ({rec.type}): its block raised {raised(exc)}", "block")
             continue
         graph.add(block, rec.location)
         for port, src in block.wiring().items():

@@ -46,10 +46,21 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
-from ..errors import FesError
+from ..errors import FesError, from_user_code, raised
 from .block import Block
 from .graph import Graph, split_signal
 from .schedule import Call, Schedule, fusion_groups, schedule
+
+
+def _block_in(exc: BaseException):
+    """The innermost block whose method is on ``exc``'s traceback (``self`` of a frame), or None."""
+    tb, found = exc.__traceback__, None
+    while tb is not None:
+        obj = tb.tb_frame.f_locals.get("self")
+        if isinstance(obj, Block):
+            found = obj
+        tb = tb.tb_next
+    return found
 
 
 class BlockError(FesError):
@@ -304,51 +315,61 @@ class Engine:
             steps, ahead_inputs = ahead[1].steps(x), ahead[2]
         t0 = _time.perf_counter()
 
-        with np.errstate(all="ignore"):
-            self._pass(plan, 0.0, x, z, sig, major=0, check=True)
-            for k in range(n_steps + 1):
-                t = k * h
-                if k:
-                    self._pass(plan, t, x, z, sig, major=k, check=False)
-                if k % decimation == 0:
-                    recorder.record(sig)
-                if steps is not None:
-                    steps.take([{p: sig[src] for p, src in i} for i in ahead_inputs],
-                               k // decimation if k % decimation == 0 else -1)
-                    if steps.full or k == n_steps:
-                        runs, at = steps.advance(own_log, last=k == n_steps)
-                        steps.states_into(x)
-                        if runs.size:
-                            bad = np.zeros(N, dtype=bool)
-                            bad[runs] = True
-                            when = np.zeros(N)
-                            when[runs] = (at + 1) * h
-                            self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, when)
-                for obs in observers:
-                    obs(k, t, view)
-                if progress is not None and k % 256 == 0:
-                    progress(k, n_steps)
-                if k == n_steps:
-                    break
-                # Discrete updates from the major-pass signals, applied after the integration.
-                z_next = {}
-                for name, update, sl, inputs, period, fused in updates:
-                    if k % period == 0:
-                        if fused == 2:  # a fused group called with flat lists (``inputs`` their reader)
-                            z_next[name] = update(t, z[name], inputs(sig))
-                        elif fused:
-                            z_next[name] = update(t, z[name], [{p: sig[src] for p, src in i} for i in inputs])
-                        else:
-                            z_next[name] = update(t, x[:, sl] if sl is not None else None, z[name],
-                                                  {p: sig[src] for p, src in inputs})
-                if stateful or own_rk4 or linear:
-                    x = self._step(t, x, z, sig, stage_plan, stateful, own_rk4, linear)
-                    # One sum is finite where every state is (a NaN or an infinity makes it so, or an overflow,
-                    # after which the per-run check finds nothing); the per-run check runs only then.
-                    if not math.isfinite(_total(x, axis=None)):
-                        bad = ~np.isfinite(x).all(axis=1)
-                        self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, t + h)
-                z.update(z_next)
+        t = 0.0
+        try:
+            with np.errstate(all="ignore"):
+                self._pass(plan, 0.0, x, z, sig, major=0, check=True)
+                for k in range(n_steps + 1):
+                    t = k * h
+                    if k:
+                        self._pass(plan, t, x, z, sig, major=k, check=False)
+                    if k % decimation == 0:
+                        recorder.record(sig)
+                    if steps is not None:
+                        steps.take([{p: sig[src] for p, src in i} for i in ahead_inputs],
+                                   k // decimation if k % decimation == 0 else -1)
+                        if steps.full or k == n_steps:
+                            runs, at = steps.advance(own_log, last=k == n_steps)
+                            steps.states_into(x)
+                            if runs.size:
+                                bad = np.zeros(N, dtype=bool)
+                                bad[runs] = True
+                                when = np.zeros(N)
+                                when[runs] = (at + 1) * h
+                                self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, when)
+                    for obs in observers:
+                        obs(k, t, view)
+                    if progress is not None and k % 256 == 0:
+                        progress(k, n_steps)
+                    if k == n_steps:
+                        break
+                    # Discrete updates from the major-pass signals, applied after the integration.
+                    z_next = {}
+                    for name, update, sl, inputs, period, fused in updates:
+                        if k % period == 0:
+                            if fused == 2:  # a fused group called with flat lists (``inputs`` their reader)
+                                z_next[name] = update(t, z[name], inputs(sig))
+                            elif fused:
+                                z_next[name] = update(t, z[name], [{p: sig[src] for p, src in i} for i in inputs])
+                            else:
+                                z_next[name] = update(t, x[:, sl] if sl is not None else None, z[name],
+                                                      {p: sig[src] for p, src in inputs})
+                    if stateful or own_rk4 or linear:
+                        x = self._step(t, x, z, sig, stage_plan, stateful, own_rk4, linear)
+                        # One sum is finite where every state is (a NaN or an infinity makes it so, or an overflow,
+                        # after which the per-run check finds nothing); the per-run check runs only then.
+                        if not math.isfinite(_total(x, axis=None)):
+                            bad = ~np.isfinite(x).all(axis=1)
+                            self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, t + h)
+                    z.update(z_next)
+        except FesError:
+            raise
+        except Exception as exc:  # a plugin's block raised: the block, the time, the plugin's file and line
+            if not from_user_code(exc):
+                raise  # in FES's own code: a bug, with its traceback
+            block = _block_in(exc)
+            what = f"block {block.name!r} ({block.type_name})" if block is not None else "a block"
+            raise BlockError(f"{what} raised {raised(exc)} at t = {t:g} s") from None
         logs = recorder.finish()
         if own_logs:
             logs = {name: logs[name] if name in logs else np.ascontiguousarray(own_logs[name]) for name in log}
