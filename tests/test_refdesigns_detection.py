@@ -143,8 +143,9 @@ def test_the_pseudo_linear_assessment_gives_the_seed_paper_s_table_for_every_des
     for d in a.document["designs"]:
         assert d["scenarios"]["sc_pl_fault_free"]["false_alarm_runs"]["k"] == 0, d["id"]
     by = {(r[0], r[1].split(" ")[0]): r for r in rows}
-    assert by[("local_monitor_pl", "solid")][6] == "941 / 941"
-    assert by[("local_monitor_pl", "disconnection")][6] == "0 / 941"
+    # the 940 grid plants: the nominal plant (the design point) is the reference, not one of them
+    assert by[("local_monitor_pl", "solid")][6] == "940 / 940"
+    assert by[("local_monitor_pl", "disconnection")][6] == "0 / 940"
     for d in ("hinf_global_pl", "kalman_cusum_pl"):
         for c in ("liquid", "solid", "disconnection"):
-            assert by[(d, c)][6] == "941 / 941", (d, c)
+            assert by[(d, c)][6] == "940 / 940", (d, c)

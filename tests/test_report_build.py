@@ -56,9 +56,10 @@ def test_leaderboard_table_has_one_row_per_design(report):
 def test_sections_present(report):
     _, doc = report
     for anchor in ("matrix-section", "scenarios-section", "detection-section", "false-alarms-section",
-                   "pseudo-linear-section", "isolation-section", "distributions-section", "residuals-section",
+                   "isolation-section", "distributions-section", "residuals-section",
                    "robustness-section", "provenance-section", "definitions-section"):
         assert doc.xpath(f"//*[@id='{anchor}']"), anchor
+    assert not doc.xpath("//*[@id='pseudo-linear-section']")  # no flight on linear plants: no such table
     assert len(doc.xpath("//table[contains(@class, 'matrix')]")) == 3
     assert "assessment set" in doc.xpath("//*[@id='purpose']")[0].text_content()
     assert doc.xpath("//*[@id='verdict']")[0].text_content().startswith("Leader: det (no missed detection")
@@ -205,9 +206,9 @@ def test_a_pdf_table_row_is_as_tall_as_its_wrapped_text():
     assert cells[1, 1].get_width() > 3 * cells[1, 0].get_width()  # the long column the wider
 
 
-def test_the_paper_s_pseudo_linear_numbers_stand_beside_linear_plants_only(tmp_path):
-    """The seed paper's table is of 509 linear plants: a solid jam flown on the plant grid gets its numbers
-    beside it, the same jam on the nonlinear aircraft none."""
+def test_the_paper_s_pseudo_linear_table_holds_the_flights_on_linear_plants_only(tmp_path):
+    """The seed paper's table is of 509 linear plants: a solid jam flown on the plant grid is in it, with the
+    paper's numbers beside it; the same jam on the nonlinear aircraft is not (the detection-time table has it)."""
     from fes.report import tables
 
     grid = {"id": "lti_plants", "type": "aircraft.lti_grid", "parameters": {}, "links": []}
@@ -219,8 +220,7 @@ def test_the_paper_s_pseudo_linear_numbers_stand_beside_linear_plants_only(tmp_p
                              pulse(0, 11.0) + pulse(1, 11.0) + pulse(2, 11.0) + pulse(3, 11.0)))
     _, rows, any_paper = tables.pseudo_linear(a)
     by_case = {r[1]: r for r in rows}
-    assert any_paper and set(by_case) == {"solid (pl)", "nl"}
-    assert by_case["solid (pl)"][-4] == "0.8996" and by_case["nl"][-4:] == ["-"] * 4
+    assert any_paper and set(by_case) == {"solid (pl)"} and by_case["solid (pl)"][-4] == "0.8996"
 
 
 def test_no_empty_detection_figures_for_a_fault_no_design_addresses(tmp_path):

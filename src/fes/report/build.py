@@ -279,8 +279,9 @@ def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[
                          ("Detection time", tables.detection(a)), ("False alarms", tables.false_alarms(a))):
         pages += _table_pages(name, h, r)
     h, r, any_paper = tables.pseudo_linear(a)
-    pages += _table_pages("Pseudo-linear table (seed paper's layout)", h, r,
-                          ("Paper's numbers as context: " + tables.PAPER_SOURCE) if any_paper else "")
+    if r:  # (a campaign of nonlinear flights has none)
+        pages += _table_pages("Pseudo-linear table (seed paper's layout)", h, r,
+                              ("Paper's numbers as context: " + tables.PAPER_SOURCE) if any_paper else "")
     for d in doc["designs"]:
         h, r = tables.confusion(d)
         pages += _table_pages(f"Isolation: confusion matrix of {d['id']}", h, r)

@@ -102,24 +102,24 @@ def false_alarms(a: Assessment) -> tuple[list[str], list[list[str]]]:
 
 
 def pseudo_linear(a: Assessment) -> tuple[list[str], list[list[str]], bool]:
-    """Detection time per case in the seed paper's layout (mean, min, max, std), beside the paper's numbers.
+    """Detection time per case of the scenarios flown on linear plants (the pseudo-linear assessment) in the
+    seed paper's layout (mean, min, max, std), beside the paper's numbers, which are of 509 linear plants.
 
-    Returns the header, the rows and whether any row is a case the paper published (liquid jamming, solid
-    jamming, disconnection) flown on linear plants as the paper's table was: a nonlinear flight's row has no
-    paper numbers beside it.
+    Returns the header, the rows (none for a campaign of nonlinear flights: the detection-time table holds those)
+    and whether any row is a case the paper published (liquid jamming, solid jamming, disconnection).
     """
     header = ["design", "case (scenario)", "mean [s]", "min [s]", "max [s]", "std [s]", "detected / faulty",
               "false alarms (fault-free runs)", "paper mean", "paper min", "paper max", "paper std"]
     rows = []
     any_paper = False
-    modes = {s["id"]: [f["mode"] for f in s["faults"]] if s.get("linear_plants") else []
-             for s in a.document["scenarios"]}
+    linear = {s["id"] for s in a.document["scenarios"] if s.get("linear_plants")}
+    modes = {s["id"]: [f["mode"] for f in s["faults"]] for s in a.document["scenarios"]}
     for d in a.document["designs"]:
-        fa_free = [(sid, st) for sid, st in d["scenarios"].items() if not st["faulty_runs"]]
+        fa_free = [(sid, st) for sid, st in d["scenarios"].items() if not st["faulty_runs"] and sid in linear]
         fa_txt = ", ".join(f"{sid} {st['false_alarm_runs']['k']}/{st['false_alarm_runs']['n']}"
                            for sid, st in fa_free) or "-"
         for sid, st in d["scenarios"].items():
-            if not st["faulty_runs"] or not st["applicable"]:
+            if not st["faulty_runs"] or not st["applicable"] or sid not in linear:
                 continue
             t = st["detection_time_s"]
             mode = next((m for m in modes.get(sid, []) if m in PAPER_PSEUDO_LINEAR), None)
