@@ -102,9 +102,12 @@ def test_replayed_run_equals_its_stored_traces(serial):
         assert r.result.status == ["ok"]
 
 
-def test_a_closed_loop_design_gets_its_own_simulation_of_the_same_cases(tmp_path):
+def test_a_closed_loop_design_gets_its_own_simulation_of_the_same_cases(tmp_path, capsys):
     out = tmp_path / "cl.h5"
     run("toy_cl", out)
+    # the toy's scenarios read nothing of det_cl: said before it flies, as its runs are the passive ones
+    assert ("fes campaign: design 'det_cl' declares closed_loop, but no block of toy_fault reads its outputs"
+            in capsys.readouterr().err)
     res = ResultsFile(out)
     runs = res.runs
     assert res.n_runs == 10  # 5 cases x (passive group, closed-loop group)

@@ -71,6 +71,8 @@ class Plan:
     designs: list[dict]
     layout: Layout
     fingerprint: str
+    #: what the driver tells before it flies (a closed-loop design whose outputs nothing reads)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def design_index(self) -> dict[str, int]:
@@ -287,7 +289,18 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
     h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
-    return Plan(spec, tuple(groups), scenarios, list(designs.values()), lay, h.hexdigest())
+    notes = []
+    for g in groups:
+        if not g.closed_loop:
+            continue
+        d = g.designs[0]
+        unread = [sid for sid in spec.scenarios
+                  if not any(src[0] == d for src in probe(sid, g.designs).graph.wires.values())]
+        if unread:
+            notes.append(f"design {d!r} declares closed_loop, but no block of {', '.join(unread)} reads its outputs: "
+                         "it flies a simulation of its own that it does not change (a scenario wires its outputs "
+                         f"into the aircraft, a link to \"{d}.PORT\" on the input they act on: docs/designs.md)")
+    return Plan(spec, tuple(groups), scenarios, list(designs.values()), lay, h.hexdigest(), notes)
 
 
 def _tasks(plan: Plan, pending: Sequence[int]):
@@ -429,6 +442,8 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
         # the workers start (spawn, imports, the database) while the driver plans
         executor.start(WorkerPayload(db, plugins))
         plan = plan_campaign(db, spec)
+        for note in plan.notes:
+            print(f"fes campaign: {note}", file=sys.stderr)
         lay = plan.layout
         expected = {c.index: c.n_runs for c in lay.chunks}
         old = folder.plan_or_none() if folder.path.is_dir() else None
