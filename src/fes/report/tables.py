@@ -169,8 +169,8 @@ def provenance(a: Assessment) -> tuple[list[str], list[list[str]]]:
 def purpose_statement(a: Assessment) -> str:
     purpose = a.document["purpose"]
     if purpose == "assessment":
-        return ("assessment set: scores from seeds and fault draws of the assessment campaign; thresholds are "
-                "tuned on the tuning campaigns only")
+        return ("assessment set: scores from seeds and fault draws of the assessment campaign; a design tuned on "
+                "tuning campaigns (the RCAM reference designs) saw none of these runs")
     if purpose == "tuning":
         return ("TUNING set: designs may have been tuned on these very runs, so these figures are not an "
                 "assessment")
