@@ -76,3 +76,11 @@ def test_a_design_without_the_class_scores_as_before(assessed):
     doc = next(d for d in assessed.document["designs"] if d["id"] == "plain")
     assert doc["scenarios"]["dist"]["disturbance_classified"] is None
     assert doc["scenarios"]["dist"]["cells"]["isolation"]["status"] == "n/a"
+
+
+def test_the_confusion_matrix_has_a_row_for_the_disturbance(assessed):
+    """The gust runs are a situation of their own, not fault-free flights: their row is "disturbance"."""
+    c = next(d for d in assessed.document["designs"] if d["id"] == "mrfdi")["confusion"]
+    rows = dict(zip(c["rows"], c["counts"]))
+    assert set(c["rows"]) == {"disturbance", "none", "solid_jam.act_x"} and sum(rows["disturbance"]) == 4
+    assert sum(rows["none"]) == 1  # the ordinary fault-free scenario's run

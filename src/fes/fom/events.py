@@ -145,6 +145,8 @@ class DesignRuns:
     estimation_rms: np.ndarray | None = None
     #: 1.0 / 0.0: a run of a disturbance scenario classified correctly or not; NaN elsewhere (None: not computed)
     classified: np.ndarray | None = None
+    #: per entry: a run of a scenario whose requirement says ``disturbance`` (None: not known)
+    disturbance: np.ndarray | None = None
 
     @property
     def scored(self) -> np.ndarray:
@@ -355,6 +357,7 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
         detection_time=detection_time, missed=missed, isolated=isolated, isolation_time=isolation_time,
         first_alarm=first_alarm, excited=excited, exposure_s=exposure, addressed=addressed,
         estimate_names=est_names, estimation_rms=est_rms, classified=classified,
+        disturbance=None if ctx.disturbance is None else ctx.disturbance[run],
     )
 
 

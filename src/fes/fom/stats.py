@@ -134,12 +134,16 @@ def summary(dr: DesignRuns) -> dict:
 
 
 def confusion(dr: DesignRuns) -> dict:
-    """Confusion matrix over scored runs: true fault label (``none`` when fault-free) x first alarm raised."""
+    """Confusion matrix over scored runs: true situation (the fault's label; ``none`` when fault-free, and
+    ``disturbance`` in a disturbance scenario) x first alarm raised."""
     ok = dr.scored
-    rows = sorted(set(dr.label[ok]))
+    label = dr.label[ok]
+    if dr.disturbance is not None:  # a gust is a situation of its own, not a fault-free flight
+        label = np.where(dr.disturbance[ok] & (label == "none"), "disturbance", label)
+    rows = sorted(set(label))
     cols = sorted(set(dr.first_alarm[ok]))
     counts = {r: {c: 0 for c in cols} for r in rows}
-    for r, c in zip(dr.label[ok], dr.first_alarm[ok]):
+    for r, c in zip(label, dr.first_alarm[ok]):
         counts[r][c] += 1
     return {"rows": rows, "columns": cols, "counts": [[counts[r][c] for c in cols] for r in rows]}
 
