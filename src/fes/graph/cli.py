@@ -155,12 +155,15 @@ def _plot(args) -> int:
     if not patterns:
         raise UsageError("give at least one signal (block.port or a glob pattern); the files hold: "
                          + ", ".join(files[0].signal_names[:20]))
-    names = []  # pattern after pattern, so that the panels come in the order asked for
+    names, unmatched = [], []  # pattern after pattern, so that the panels come in the order asked for
     for p in patterns:
-        for f in files:
-            names.extend(n for n in f.signal_names if fnmatch.fnmatchcase(n, p) and n not in names)
-    if not names:
-        raise UsageError(f"no signal matches {' '.join(patterns)}; the files hold: " + ", ".join(files[0].signal_names))
+        hits = [n for f in files for n in f.signal_names if fnmatch.fnmatchcase(n, p)]
+        names.extend(n for n in dict.fromkeys(hits) if n not in names)
+        if not hits:
+            unmatched.append(p)
+    if unmatched:  # (not one panel fewer without a word: a signal the flight did not log, --log it)
+        raise UsageError(f"no signal matches {' '.join(unmatched)} (a signal the simulation did not log: fes "
+                         "simulate --log it); the files hold: " + ", ".join(files[0].signal_names))
     panels = []  # (signal, component index or None)
     shapes = {}
     for n in names:
