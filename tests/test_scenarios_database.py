@@ -335,3 +335,42 @@ def test_validate_refuses_a_flight_condition_outside_the_aircraft_s_envelope(tmp
     err = capsys.readouterr().err
     assert f"scenarios.xml:{line}:" in err and "true airspeed 300 m/s" in err and "outside the validity envelope" in err
     assert main(["simulate", "sc_elev_ofc_solid", "--db", str(root), "-o", str(tmp_path / "x.h5")]) == 2
+
+
+def test_validate_refuses_a_fault_type_nothing_computes_unless_a_plugin_implements_it(tmp_path, capsys):
+    """A fault.* type of a catalogue of one's own that no actuator or sensor model computes flies nowhere: it is
+    refused at its record; given the plugin whose block implements it, it validates."""
+    mine = tmp_path / "mine.xml"
+    mine.write_text('''<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <catalogue>
+    <type name="fault.actuator.test_creep">
+      <parameter name="onset" dimension="time" default="0" min="0"/>
+      <parameter name="enable" dimension="dimensionless" default="1" min="0" max="1"/>
+      <input name="command" unit="rad"/>
+      <output name="command_out" unit="rad" feedthrough="command"/>
+      <role name="target" types="actuator.servo" max="1"/>
+    </type>
+  </catalogue>
+  <table name="mine">
+    <record id="f_creep" type="fault.actuator.test_creep">
+      <parameter name="onset" value="20" unit="s"/>
+      <link role="target" to="act_ail_li"/>
+    </record>
+    <record id="sc_creep" type="scenario">
+      <link role="extends" to="sc_base_lateral_calm"/>
+      <link role="member" to="f_creep"/>
+      <link role="requirement" to="req_jamming"/>
+    </record>
+  </table>
+</fesdb>
+''')
+    db = ["--db", str(shipped_database_dir()), "--db", str(mine)]
+    assert main(["validate", *db]) == 2
+    err = capsys.readouterr().err
+    assert "mine.xml:13:" in err and "fault 'f_creep' has type 'fault.actuator.test_creep', which no fault model " \
+        "computes and no block implements (a plugin's? give it with --plugin FILE.py)" in err
+    plugin = tmp_path / "creep.py"
+    plugin.write_text("from fes.graph.block import Block, register_block\n\n\n@register_block\n"
+                      "class Creep(Block):\n    type_name = 'fault.actuator.test_creep'\n")
+    assert main(["validate", *db, "--plugin", str(plugin)]) == 0

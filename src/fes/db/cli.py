@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import DatabaseError, UsageError
+from ..plugins import add_plugin_option, import_plugins
 from .catalogue import suggest
 from .loader import load
 from .units import SI_UNIT
@@ -32,6 +33,7 @@ def register(subparsers) -> None:
     p.add_argument("--db", action="append", default=[], metavar="PATH",
                    help="a file or folder too, as the other commands take it (repeatable)")
     p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
+    add_plugin_option(p)
     p.set_defaults(func=cmd_validate)
 
     db = subparsers.add_parser("db", help="inspect the database: show a record, diff two versions, write docs")
@@ -66,6 +68,7 @@ def cmd_validate(args) -> int:
     from ..fdd.statespace import record_problems
     from ..graph.assemble import scenario_problems
 
+    import_plugins(args.plugin)  # (a plugin's blocks and fault modes are types validate must know)
     try:
         database = _load([*args.paths, *args.db])
         # the scenarios as wholes, and the state-space designs' filter files, once every record holds

@@ -220,6 +220,7 @@ def scenario_problems(db: Database) -> list[Problem]:
     would fly fault-free)."""
     problems: list[Problem] = []
     initialised: set[str] = set()  # initial records already checked (scenarios share them)
+    faulty_types: set[str] = set()  # fault records already checked
     for sid in scenario_ids(db):
         record = db[sid]
         try:
@@ -227,6 +228,13 @@ def scenario_problems(db: Database) -> list[Problem]:
         except AssemblyError as exc:
             problems.extend(exc.problems)
             continue
+        for rid in sc.members:  # a fault no model computes and no block (a plugin's) implements
+            rec = db.records.get(rid)
+            if rec is not None and rec.type.startswith("fault.") and rid not in faulty_types:
+                faulty_types.add(rid)
+                problem = fault_type_problem(rec)
+                if problem:
+                    problems.append(Problem(rec.location, problem, "type"))
         initial = db.records.get(sc.initial) if sc.initial else None
         if initial is not None and initial.id not in initialised:
             initialised.add(initial.id)
@@ -257,6 +265,20 @@ def scenario_problems(db: Database) -> list[Problem]:
                                         f"at or after the end of the flight ({sc.duration:g} s): its runs would "
                                         "fly fault-free", "onset"))
     return problems
+
+
+def fault_type_problem(rec: Record) -> str | None:
+    """Why a ``fault.*`` record cannot fly (its type is neither a mode the actuators' and sensors' models
+    compute, :data:`fes.systems.faults.FAULT_MODES`, nor a block's, a plugin's), or None."""
+    from ..systems.faults import FAULT_MODES
+
+    if rec.type in FAULT_MODES or block_class(rec.type) is not None:
+        return None
+    actuator = sorted(m.rsplit(".", 1)[1] for m in FAULT_MODES if m.startswith("fault.actuator."))
+    sensor = sorted({m.split(".")[2] for m in FAULT_MODES if m.startswith("fault.sensor.")})
+    return (f"fault {rec.id!r} has type {rec.type!r}, which no fault model computes and no block implements "
+            f"(a plugin's? give it with --plugin FILE.py); the models compute fault.actuator."
+            f"{{{', '.join(actuator)}}} and fault.sensor.{{{', '.join(sensor)}}}")
 
 
 def _expand_member(db: Database, rid: str, where: Location, stack: list[str]) -> list[str]:
