@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fes.campaign.executors import ProcessExecutor
-from fes.campaign.store import ResultsFile
+from fes.campaign.store import ResultsFile, design_failure_lines
 
 from campaign_support import assert_same_results, run, spec
 
@@ -112,7 +112,9 @@ def test_a_chunk_whose_worker_always_dies_is_recorded_failed(tmp_path):
         assert e == "the worker process died running this chunk 2 times (last: killed by signal 9)"
     assert set(runs["attempts"][bad]) == {2}
     assert set(runs["status"][~bad]) == {"ok"}
-    assert set(res.run_designs["status"][np.isin(res.run_designs["run"], runs["run"][bad])]) == {"failed"}
+    # the designs of those runs did not fail: they were not run (and are not named as failures)
+    assert set(res.run_designs["status"][np.isin(res.run_designs["run"], runs["run"][bad])]) == {"not run"}
+    assert design_failure_lines(res.designs, res.run_designs) == []
     # the failed chunk has no traces (NaN), the others have theirs
     for i in range(res.n_runs):
         y = res.trace(i, "plant.y")[1]

@@ -166,11 +166,12 @@ def write_shard(folder: Path, fingerprint: str, info: ShardInfo, result: ChunkRe
         for j, name in enumerate(designs):
             for i in range(n):
                 err = result.design_error[i][j] if result.design_error else ""
-                if not err and result.status[i] == "failed":  # the run failed: so did every design in it
-                    err = result.error[i]
+                status = "failed" if err else "ok"
+                if not err and result.status[i] == "failed":  # the run failed (not the design): nothing to score
+                    status, err = "not run", result.error[i]
                 d_run.append(result.runs[i])
                 d_design.append(info.design_index[name])
-                d_status.append("failed" if err else "ok")
+                d_status.append(status)
                 d_error.append(err)
         order = np.lexsort((np.asarray(d_design, dtype=np.int64), np.asarray(d_run, dtype=np.int64))) if d_run \
             else np.zeros(0, dtype=np.int64)
@@ -755,7 +756,7 @@ def failed_designs(designs: dict, run_designs: dict) -> list[tuple[str, int, int
     out = []
     for j, name in enumerate(designs["id"]):
         mine = run_designs["design"] == j
-        failed = np.flatnonzero(mine & (run_designs["status"] != "ok"))
+        failed = np.flatnonzero(mine & (run_designs["status"] == "failed"))
         if failed.size:
             out.append((str(name), int(failed.size), int(np.count_nonzero(mine)), str(run_designs["error"][failed[0]])))
     return out
