@@ -75,7 +75,7 @@ def test_replay_shows_the_run_and_writes_its_traces(results, capsys, tmp_path):
     (["campaign", "run", "bad_design", "-o", "{tmp}/x.h5", "--serial"],
      "design 'plant' is a 'toy.plant' block, not an FDD design"),
     (["campaign", "run", "bad_log", "-o", "{tmp}/x.h5", "--serial"],
-     "log pattern 'nope.*' matches no signal of scenario 'toy_base'"),
+     "log pattern 'nope.*' matches no signal of any of its scenarios (toy_base)"),
     (["campaign", "run", "bad_grid", "-o", "{tmp}/x.h5", "--serial"],
      "grid dimension 'fault.size' is not an uncertain dimension of scenario 'toy_base'; its dimensions are: "
      "cmd.amplitude, plant.tau"),

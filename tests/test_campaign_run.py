@@ -425,3 +425,18 @@ def test_a_worker_with_another_fes_refuses_the_campaign_and_an_empty_cluster_is_
         executor.start(WorkerPayload(toy_db(), (PLUGIN,)))
         executor.close()
     assert "no worker has joined the Dask scheduler" in capsys.readouterr().err
+
+
+def test_a_campaign_s_log_pattern_needs_to_match_in_one_of_its_scenarios_only(tmp_path):
+    """A block's signals are in the scenarios that fly it alone (a fault block's in the faulty ones): a campaign
+    of several scenarios logs them where they are; a pattern that matches in none is refused."""
+    both = spec("toy_mc", scenarios=("toy_base", "toy_diverge"), log=("plant.y", "blowup.*"), samples=1)
+    run(both, tmp_path / "log.h5")
+    traces = {sid: [t for t in sc["traces"] if not t.startswith("det")]  # (and the designs' own)
+              for sid, sc in ResultsFile(tmp_path / "log.h5").scenarios.items()}
+    assert traces == {"toy_base": ["plant.y"], "toy_diverge": ["blowup.y", "plant.y"]}
+    from fes.campaign.spec import CampaignError
+
+    with pytest.raises(CampaignError, match=r"log pattern 'nope\.\*' matches no signal of any of its scenarios "
+                                         r"\(toy_base, toy_diverge\)"):
+        run(spec("toy_mc", scenarios=("toy_base", "toy_diverge"), log=("nope.*",)), tmp_path / "no.h5")

@@ -39,8 +39,9 @@
           repetitions are plotted against; 0: none.</description>
       </parameter>
       <parameter name="log" kind="text" default="">
-        <description>Signals to keep as traces, record.port separated by spaces (glob patterns allowed); empty:
-          the scenario's own log list.</description>
+        <description>Signals to keep as traces, record.port separated by spaces (glob patterns allowed), each
+          in the scenarios that have it (a pattern must match in one of them); empty: the scenario's own log
+          list.</description>
       </parameter>
       <parameter name="decimation" dimension="dimensionless" default="0" min="0">
         <description>Keep every n-th base step of the traces (stored as float32); 0: the scenario's decimation.

@@ -128,13 +128,15 @@ class CampaignSummary:
 # -- planning ---------------------------------------------------------------------------------------------
 
 
-def _match(patterns: Sequence[str], names: Sequence[str], where: str, spec: CampaignSpec) -> list[str]:
+def _match(patterns: Sequence[str], names: Sequence[str], matched: set[str]) -> list[str]:
+    """The signals of ``names`` the log ``patterns`` match, in their order; the patterns that matched any go
+    into ``matched`` (a pattern needs to match in one scenario of a campaign only: a fault block's signals are
+    in the faulty scenarios alone)."""
     out: list[str] = []
     for pat in patterns:
         hits = [n for n in names if fnmatch.fnmatchcase(n, pat)]
-        if not hits:
-            raise CampaignError.single(f"campaign {spec.id!r}: log pattern {pat!r} matches no signal of {where}",
-                                       spec.location)
+        if hits:
+            matched.add(pat)
         out.extend(h for h in hits if h not in out)
     return out
 
@@ -226,6 +228,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
 
     designs: dict[str, dict] = {}
     code: dict[str, list[str]] = {}  # design -> hashes of the files its results depend on besides the database
+    matched: set[str] = set()  # the log patterns that matched a signal
     scenarios = []
     for si, sid in enumerate(spec.scenarios):
         sp = None
@@ -245,7 +248,13 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
                 code.setdefault(b.name, _source_hashes(b))
             outputs = [f"{b}.{p}" for b, blk in blocks.items() for p in blk.outputs]
             patterns = list(spec.log) if spec.log else sc.log
-            log = _match(patterns, outputs, f"scenario {sid!r}", spec) if patterns else []
+            here: set[str] = set()
+            log = _match(patterns, outputs, here) if patterns else []
+            matched |= here
+            missing = [] if spec.log else [pat for pat in patterns if pat not in here]
+            if missing:  # the scenario's own list: each of its patterns is its own
+                raise CampaignError.single(f"scenario {sid!r}: log pattern {missing[0]!r} matches no signal of it",
+                                           sc.location)
             if spec.log_designs:
                 log.extend(n for b in found for n in (f"{b.name}.{p}" for p in ("residuals", "alarms", "estimates")
                                                       if p in b.outputs) if n not in log)
@@ -269,6 +278,10 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
             sp.designs[g.index] = [b.name for b in found]
         scenarios.append(sp)
 
+    missing = [pat for pat in spec.log if pat not in matched]
+    if missing:
+        raise CampaignError.single(f"campaign {spec.id!r}: log pattern {missing[0]!r} matches no signal of any of "
+                                   f"its scenarios ({', '.join(spec.scenarios)})", spec.location)
     lay = layout(spec, groups)
     for sp in scenarios:
         cases = lay.sampled_cases(sp.index)
