@@ -272,6 +272,11 @@ def test_a_requirement_without_a_masking_time_says_it_takes_the_campaign_s():
     db = load()
     assert requirement_summary(db["req_disturbance"]).endswith("the campaign's masking time")
     assert requirement_summary(db["req_jamming"]).endswith("masking 5 s")
+    # and the JSON gives no masking time of its own (the catalogue's default is not the one scored)
+    from fes.systems.cli import describe_scenario
+
+    assert describe_scenario(db, "sc_gust_lateral")["requirement"]["masking_time"] is None
+    assert describe_scenario(db, "sc_ail_li_solid_jam")["requirement"]["masking_time"] == 5.0
 
 
 def test_a_campaign_of_an_abstract_scenario_is_refused_at_its_link(tmp_path, capsys):

@@ -64,6 +64,8 @@ def describe_scenario(db, scenario_id: str) -> dict:
         req = db[link]
         requirement = {"id": req.id, "summary": requirement_summary(req),
                        **{k: (p.value if p.is_text else float(np.asarray(p.value))) for k, p in req.parameters.items()}}
+        if "masking_time" in req.parameters and req.parameters["masking_time"].origin == "default":
+            requirement["masking_time"] = None  # none of its own: the campaign's (as the summary says)
         break
     return {"id": scenario_id, "description": db[scenario_id].description, "faults": faults,
             "flight_condition": condition, "wind": winds, "manoeuvres": manoeuvres,
