@@ -246,6 +246,20 @@ def test_excitation_from_the_command_trace(tmp_path):
     assert "without excitation" in st["cells"]["missed detections"]["note"]
 
 
+def test_the_command_s_noise_is_no_excitation_a_manoeuvre_is(tmp_path):
+    """A command the laws pass the sensors' noise on to (0.07 deg rms at 50 Hz, a 0.21-deg peak now and then)
+    does not excite a jam in place; the same noise with a 1-deg step of the command does."""
+    t = np.arange(0, 20.01, 0.02)
+    noise = np.random.default_rng(3).normal(0.0, 0.07 * DEG, (2, len(t)))
+    cmd = 0.1 + noise
+    cmd[1, t >= 12.0] += 1.0 * DEG
+    assert np.abs(noise[0, t >= 10.0] - noise[0, np.searchsorted(t, 10.0)]).max() > 0.1 * DEG  # raw: "moved"
+    sc = scenario("jam", 2, duration=20.0, members=[actuator(), fault("f", onset=10.0)],
+                  requirements=[requirement(detection_window=5.0)], traces={"fcl.x_cmd": cmd}, time=t)
+    a = assess(write_results(tmp_path / "n.h5", [sc], [design("mon")]))
+    assert list(a.context.excited) == [0.0, 1.0]
+
+
 def test_excitation_unknown_without_the_command(tmp_path):
     """Unknown (the command not logged) is told apart from not applicable (a runaway excites itself) and from
     known, per scenario and in the design's totals."""

@@ -44,8 +44,9 @@ DEFINITIONS = {
                        "anywhere between two hits) is known to one sample time",
     "excluded_runs": "runs that diverged or failed, runs in which the design failed, and the nominal run of a "
                      "scenario with sampled runs are not scored",
-    "excitation": "solid jam, disconnection and loss of effectiveness need the target's command to move more "
-                  "than the requirement's excitation threshold from its reference after the onset",
+    "excitation": "solid jam, disconnection and loss of effectiveness need the target's command (its mean over "
+                  "0.5 s: its noise is no movement) to move more than the requirement's excitation threshold from "
+                  "its reference after the onset",
     "leaderboard": "no missed detection, no false alarm and no run in which the design failed first (then "
                    "fewer; a design that addresses none of "
                    "the faults after those that do), then mean detection time, then cost (filter states, then "

@@ -204,6 +204,10 @@ def command_signal(sc: ScenarioResults, actuator: str) -> str | None:
 EXCITATION_UNKNOWN = -1.0
 
 
+#: the span (s) over which a command is averaged before it is compared with the excitation threshold
+EXCITATION_AVERAGE_S = 0.5
+
+
 def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, threshold: float,
                command_trace) -> tuple[np.ndarray, list[str]]:
     """Which faulty rows had their fault excited by the command after the onset.
@@ -211,9 +215,11 @@ def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, thres
     A fault whose effect needs a command change (:data:`EXCITATION_REFERENCE`: a surface jammed where it
     already is, a disconnection at the trail position, a loss of effectiveness at zero deflection) is excited
     in a run when the command of its target actuator (the signal its ``command`` port is linked to, from the
-    logged traces) differs from the reference by more than ``threshold`` (rad) at some trace sample in
-    [t_f, window_end]. The reference is the command at the onset (solid jam at onset), the jam position
-    (``jam_at`` position), the trail position (disconnection) or zero (loss of effectiveness).
+    logged traces), averaged over :data:`EXCITATION_AVERAGE_S` so that the sensor noise the control laws pass on
+    is no movement (0.07 deg rms of the ailerons' commands in still air, against the 0.1-deg threshold), differs
+    from the reference by more than ``threshold`` (rad) at some trace sample in [t_f, window_end]. The reference
+    is the averaged command at the onset (solid jam at onset), the jam position (``jam_at`` position), the trail
+    position (disconnection) or zero (loss of effectiveness).
 
     Returns
     -------
@@ -240,6 +246,11 @@ def excitation(sc: ScenarioResults, rf: RunFaults, window_end: np.ndarray, thres
             out[rows] = EXCITATION_UNKNOWN
             continue
         y = np.asarray(command_trace(cmd, rows), dtype=float).reshape(len(rows), len(t), -1)[:, :, 0]
+        if len(t) > 1:  # the command's mean over the samples around each (centred), its noise averaged out
+            from scipy.ndimage import uniform_filter1d
+
+            size = max(1, int(round(EXCITATION_AVERAGE_S / float(t[1] - t[0]))))
+            y = uniform_filter1d(np.where(np.isfinite(y), y, 0.0), size=size, axis=1, mode="nearest")
         t_f = rf.t_f[rows]
         i0 = np.clip(np.searchsorted(t, t_f), 0, len(t) - 1)
         if kind == "jam":
