@@ -110,7 +110,9 @@ def test_requirements_state_the_windows_of_the_issue(db):
         assert req["false_alarms"] == 0 and req["detection_window"] == 0 == req["detection_periods"]
     for sid in EXPECTED:
         req = describe_scenario(db, sid)["requirement"]
-        assert req["false_alarms"] == 0 and req["missed_detections"] == 0 and req["masking_time"] > 0
+        assert req["false_alarms"] == 0 and req["missed_detections"] == 0
+        # a masking time of its own, or none (the disturbance's: the campaign's applies)
+        assert req["masking_time"] > 0 if req["id"] != "req_disturbance" else req["masking_time"] is None
 
 
 @pytest.mark.parametrize("sid", list(EXPECTED) + ["sc_ail_li_jam_in_place", "sc_cruise_turbulence"])
