@@ -142,8 +142,8 @@ def _process_main(conn) -> None:
     try:
         payload: WorkerPayload = pickle.loads(conn.recv_bytes())
         from ..graph.block import registered_types
-        from .warmup import WarmUp, warm
         from ..plugins import import_plugins
+        from .warmup import WarmUp, warm
         from .worker import run_task, worker_label
 
         import_plugins(payload.plugins)

@@ -17,8 +17,8 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import AssemblyError, FesError
-from .store import ResultsFile
 from ..plugins import import_plugins
+from .store import ResultsFile
 from .worker import ChunkResult, ChunkTask, simulate_chunk
 
 

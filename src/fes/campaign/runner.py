@@ -30,12 +30,12 @@ import numpy as np
 from .. import __version__
 from ..db.model import Database
 from ..errors import UsageError
+from ..plugins import import_plugins
 from . import sampling as csampling
 from .chunks import Group, Layout, layout
 from .executors import Executor, WorkerPayload, make_executor
 from .spec import CampaignError, CampaignSpec, record_to_dict
 from .store import FORMAT, PartsFolder, ShardInfo, driving, merge, parts_dir, write_shard
-from ..plugins import import_plugins
 from .worker import ChunkTask, design_info, is_design, sampled_ids
 
 #: packages whose versions a results file records
