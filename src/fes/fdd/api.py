@@ -56,10 +56,11 @@ from ..graph.engine import reader
 from .bus import Bus
 
 API_VERSION = "1.0"
+"""Version of this API. A design written for 1.x runs on any FES with API 1.y, y >= x."""
+
 #: what a design's own code may raise that fails the design, not FES: any exception, and ``sys.exit`` (which
 #: would end the campaign's process, with exit code 0 at that); Ctrl-C still stops the run
 DESIGN_ERRORS = (Exception, SystemExit)
-"""Version of this API. A design written for 1.x runs on any FES with API 1.y, y >= x."""
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*\Z")
 _SIGNAL = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*\Z")

@@ -31,9 +31,10 @@ def register(sub) -> None:
     p = sub.add_parser(
         "check-design", help="run the conformance suite on a design; exit 0 pass, 1 fail, 2 usage error",
         description="Check that a design keeps the design API's promises: declared signals on the bus and "
-        "readable, steps that do not raise and return the declared shapes and dtypes, no NaN on nominal runs, batch invariance, determinism, the same results "
-        "as a block in the engine, time per step. DESIGN is a design record of the database (fdd.design, "
-        "fdd.design.*, fdd.statespace), a registered design name, module:Class or path/to/file.py:Class. Its "
+        "readable, steps that do not raise and return the declared shapes and dtypes, no NaN on nominal runs, "
+        "batch invariance, determinism, the same results as a block in the engine, time per step. DESIGN is a "
+        "design record of the database (fdd.design, fdd.design.*, fdd.statespace), a registered design name, "
+        "module:Class or path/to/file.py:Class. Its "
         "inputs come from --scenario (simulated), --replay (a fes simulate file) or, by default, smooth "
         "synthetic signals.")
     p.add_argument("design", metavar="DESIGN")
@@ -78,9 +79,8 @@ def _list(args) -> int:
 
 
 def _show(args) -> int:
-    from .registry import design_from_spec
-
     from .api import declaration_problems
+    from .registry import design_from_spec
 
     d = design_from_spec(args.design, base_dir=Path.cwd())
     try:
@@ -113,9 +113,8 @@ def _show(args) -> int:
 
 
 def _check(args) -> int:
-    from .conformance import alarm_vocabulary, base_steps, check_design, traces_from_simulation
-
     from ..graph.assemble import MAX_SEED
+    from .conformance import alarm_vocabulary, base_steps, check_design, traces_from_simulation
 
     if args.runs < 1:
         raise UsageError("--runs must be at least 1")

@@ -216,7 +216,7 @@ def _import_file(path: str, source: str, mtime_ns: int):
     sys.modules[name] = module
     try:
         spec.loader.exec_module(module)
-    except (Exception, SystemExit) as exc:  # noqa: BLE001 - report the design file's own error without our traceback
+    except (Exception, SystemExit) as exc:  # noqa: BLE001 - the design file's own error, without our traceback
         del sys.modules[name]
         raise UsageError(f"{path}: importing it raised {raised(exc)}") from None
     return module
