@@ -368,7 +368,7 @@ class Engine:
             if not from_user_code(exc):
                 raise  # in FES's own code: a bug, with its traceback
             block = _block_in(exc)
-            what = f"block {block.name!r} ({block.type_name})" if block is not None else "a block"
+            what = f"block {block.name!r} ({block.type_name})" if block is not None else "the simulation (an observer?)"
             raise BlockError(f"{what} raised {raised(exc)} at t = {t:g} s") from None
         logs = recorder.finish()
         if own_logs:
