@@ -1,26 +1,21 @@
 """docs/blocks.md: its block, record type and scenario load and fly as the page says, from files of the reader's
-own, the block given with --plugin (in a fresh process, which knows none of it)."""
+own, the block given with --plugin (in this process: the kernels it flies are those the other tests load)."""
 
 from __future__ import annotations
 
 import re
 import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from fes.cli import main
+
 PAGE = (Path(__file__).resolve().parents[1] / "docs" / "blocks.md").read_text(encoding="utf-8")
 
 
-def _fes(*argv, cwd):
-    return subprocess.run([sys.executable, "-c", "import sys; from fes.cli import main; sys.exit(main(sys.argv[1:]))",
-                           *argv], cwd=cwd, capture_output=True, text=True, timeout=600)
-
-
-def test_the_page_s_block_flies_in_its_scenario(tmp_path):
+def test_the_page_s_block_flies_in_its_scenario(tmp_path, monkeypatch, capsys):
     from fes.db import shipped_database_dir
 
     (python,) = re.findall(r"```python\n(.*?)```", PAGE, flags=re.S)
@@ -33,8 +28,8 @@ def test_the_page_s_block_flies_in_its_scenario(tmp_path):
         argv = shlex.split(line)[1:]
         if argv[0] == "simulate":  # shorter, as the page's flight would take a minute here
             argv = [a if a != "20" else "2" for a in argv]
-        run = _fes(*argv, cwd=tmp_path)
-        assert run.returncode == 0, (line, run.stderr[-2000:])
+        monkeypatch.chdir(tmp_path)
+        assert main(argv) == 0, (line, capsys.readouterr().err[-2000:])
     with h5py.File(tmp_path / "lag.h5", "r") as f:
         gyro, lag = f["signals/sen_p.measured"][()], f["signals/p_lag.y"][()]
     assert gyro.shape == lag.shape == (4, 101) and (tmp_path / "lag.png").is_file()
