@@ -124,7 +124,7 @@ def test_plot_names_the_file_it_writes(tmp_path, capsys):
     assert (tmp_path / "noext.png").is_file() and out.strip().endswith(f"-> {tmp_path / 'noext.png'}")
     # a signal the flight did not log is named, not left out of the figure without a word
     assert main(["plot", str(sim), "rcam.p", "sen_p.measured", "-o", str(tmp_path / "two.png")]) == 2
-    assert "no signal matches sen_p.measured (a signal the simulation did not log" in capsys.readouterr().err
+    assert "no signal matches 'sen_p.measured' (a signal the simulation did not log" in capsys.readouterr().err
     assert not (tmp_path / "two.png").exists()
 
 

@@ -113,13 +113,17 @@ def _check_memory(runs: int, n_log: int, values_per_sample: int) -> None:
                          "shorter --duration, a larger --decimation or fewer --log signals")
 
 
-def _match(patterns, names) -> list[str]:
-    out = []
+def _match(patterns, names, then: str = "") -> list[str]:
+    """The ``names`` each of ``patterns`` matches, pattern after pattern (in the order asked for); a pattern that
+    matches none is refused, all of them in one message, ``then`` after it."""
+    out, unmatched = [], []
     for pat in patterns:
         hits = [n for n in names if fnmatch.fnmatchcase(n, pat)]
         if not hits:
-            raise UsageError(f"no signal matches {pat!r}")
+            unmatched.append(pat)
         out.extend(h for h in hits if h not in out)
+    if unmatched:
+        raise UsageError(f"no signal matches {' '.join(map(repr, unmatched))}{then}")
     return out
 
 
@@ -155,15 +159,10 @@ def _plot(args) -> int:
     if not patterns:
         raise UsageError("give at least one signal (block.port or a glob pattern); the files hold: "
                          + ", ".join(files[0].signal_names[:20]))
-    names, unmatched = [], []  # pattern after pattern, so that the panels come in the order asked for
-    for p in patterns:
-        hits = [n for f in files for n in f.signal_names if fnmatch.fnmatchcase(n, p)]
-        names.extend(n for n in dict.fromkeys(hits) if n not in names)
-        if not hits:
-            unmatched.append(p)
-    if unmatched:  # (not one panel fewer without a word: a signal the flight did not log, --log it)
-        raise UsageError(f"no signal matches {' '.join(unmatched)} (a signal the simulation did not log: fes "
-                         "simulate --log it); the files hold: " + ", ".join(files[0].signal_names))
+    # every pattern must match (not one panel fewer without a word: a signal the flight did not log, --log it)
+    held = list(dict.fromkeys(n for f in files for n in f.signal_names))
+    names = _match(patterns, held, " (a signal the simulation did not log: fes simulate --log it); the files hold: "
+                   + ", ".join(files[0].signal_names))
     panels = []  # (signal, component index or None)
     shapes = {}
     for n in names:
