@@ -89,6 +89,8 @@ class Assembly:
 
 Initialiser = Callable[..., Mapping[str, np.ndarray]]
 _INITIALISERS: dict[str, Initialiser] = {}
+#: what a message adds where a record's type has no block: the type may be a plugin's
+_PLUGIN_HINT = "a type a plugin implements? (--plugin FILE.py)"
 #: the initialisers cheap enough to run on every scenario's nominal values when a database is validated
 _VALIDATED: set[str] = set()
 
@@ -375,8 +377,7 @@ def assemble(
             attached.setdefault(targets[0].to, []).append(rec)
         else:
             problems.add(rec.location, f"record {rid!r} has type {rec.type!r}, for which no block is registered "
-                         "(and it has no target to attach to): a type a plugin implements? (--plugin FILE.py)",
-                         "type")
+                         f"(and it has no target to attach to): {_PLUGIN_HINT}", "type")
     for target, recs in attached.items():
         if target not in block_ids:
             for rec in recs:
@@ -501,8 +502,7 @@ def _wires(db: Database, scenario: Scenario, block_ids: list[str], problems: Pro
         src = to.split(".", 1)[0]
         if src in scenario.members and src not in members:  # attached to its target, for want of a block class
             problems.add(where, f"input {blk}.{port} is linked to {to!r}, but no block is registered for the type "
-                         f"of record {src!r} ({db[src].type}), which has no outputs then: a type a plugin "
-                         "implements? (--plugin FILE.py)", "link")
+                         f"of record {src!r} ({db[src].type}), which has no outputs then: {_PLUGIN_HINT}", "link")
         elif src not in members:
             problems.add(where, f"input {blk}.{port} is linked to {to!r}, but record {src!r} is not a member of "
                          f"scenario {scenario.id!r}", "link")
