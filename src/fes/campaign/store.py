@@ -226,6 +226,16 @@ def read_shard_header(path: Path) -> dict | None:
 # -- the parts folder -------------------------------------------------------------------------------------
 
 
+def version_problem(attrs) -> str | None:
+    """Why a results file of root attributes ``attrs`` is not one this FES reads (another format version), or
+    None: every reader of results files asks (status, replay, the figures of merit)."""
+    version = str(attrs.get("format_version", ""))
+    if version == FORMAT_VERSION:
+        return None
+    return (f"results of format version {version!r}, which this FES does not read (it reads {FORMAT_VERSION}): "
+            "written by another version of FES")
+
+
 def _lock_path(output: Path) -> Path:
     return output.parent / f".{output.name}.lock"
 
@@ -631,10 +641,9 @@ class ResultsFile:
             with h5py.File(self.path, "r") as f:
                 if f.attrs.get("format") != FORMAT:
                     raise FesError(f"{self.path}: not a FES campaign results file (written by fes campaign run)")
-                if str(f.attrs.get("format_version", "")) != FORMAT_VERSION:
-                    raise FesError(f"{self.path}: results of format version {f.attrs.get('format_version')!r}, "
-                                   f"which this FES does not read (it reads {FORMAT_VERSION}): written by another "
-                                   "version of FES")
+                problem = version_problem(f.attrs)
+                if problem:
+                    raise FesError(f"{self.path}: {problem}")
                 self.attrs = dict(f.attrs)
                 missing = [g for g in ("runs", "run_designs", "events", "designs", "timings", "provenance",
                                        "scenarios") if g not in f]

@@ -20,11 +20,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..campaign.store import version_problem
 from ..errors import FesError
 
 FORMAT = "fes-results"
-#: the versions of the format this code reads (docs/results-format.md)
-FORMAT_VERSIONS = ("1",)
 
 
 class ResultsError(FesError):
@@ -221,10 +220,9 @@ def load(path: str | os.PathLike) -> CampaignResults:
         if f.attrs.get("format") != FORMAT:
             raise ResultsError(f"{path}: not a FES campaign results file (attribute format is "
                                f"{f.attrs.get('format')!r}, expected {FORMAT!r})")
-        version = str(f.attrs.get("format_version", ""))
-        if version not in FORMAT_VERSIONS:
-            raise ResultsError(f"{path}: results of format version {version!r}, which this FES does not read (it "
-                               f"reads {', '.join(FORMAT_VERSIONS)}): written by another version of FES")
+        problem = version_problem(f.attrs)
+        if problem:
+            raise ResultsError(f"{path}: {problem}")
         if not bool(f.attrs.get("complete", False)):
             raise ResultsError(f"{path}: the campaign is not complete (complete it with fes campaign run ... --resume)")
         missing = [g for g in ("runs", "run_designs", "events", "designs", "scenarios") if g not in f]
