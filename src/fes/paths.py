@@ -44,12 +44,18 @@ def output_file(path: str | os.PathLike, *, option: str = "-o", keep_results: bo
 
 
 def _campaign_results(path: Path) -> bool:
-    import h5py
-
     from .campaign.store import FORMAT
+
+    return format_of(path) == FORMAT
+
+
+def format_of(path: str | os.PathLike) -> str | None:
+    """The ``format`` attribute of HDF5 file ``path`` (``""`` where it has none), or None where it cannot be read
+    as HDF5 (damaged, or another kind of file)."""
+    import h5py
 
     try:
         with h5py.File(path, "r") as f:
-            return f.attrs.get("format") == FORMAT
-    except (OSError, ValueError):  # not HDF5, or unreadable: not a campaign's results either
-        return False
+            return str(f.attrs.get("format", ""))
+    except (OSError, ValueError):
+        return None

@@ -30,6 +30,7 @@ import numpy as np
 from .. import __version__
 from ..db.model import Database
 from ..errors import UsageError
+from ..paths import format_of
 from ..plugins import import_plugins
 from . import sampling as csampling
 from .chunks import Group, Layout, layout
@@ -158,18 +159,24 @@ def _source_hashes(block) -> list[str]:
     """SHA-256 of each file a design block's results depend on besides its record (its ``sources()``: the
     team's module, a filter file), or of its class's module for a design block of another kind."""
     from ..fdd.api import source_file
-    from ..files import digest
 
     if hasattr(block, "sources"):
         files = block.sources()
     else:
         f = source_file(type(block))
         files = [f] if f is not None else []
+    return _hashes(files)
+
+
+def _hashes(files) -> list[str]:
+    """SHA-256 of each file; a file gone since it was loaded stands in by its name."""
+    from ..files import digest
+
     out = []
     for f in files:
         try:
             out.append(digest(f))
-        except OSError:  # a file gone since it was loaded: its name stands in
+        except OSError:
             out.append(str(f))
     return out
 
@@ -179,7 +186,7 @@ def _plugin_hashes(graphs) -> dict[str, list[str]]:
     module and the modules it imported from its folder): the runs are not the same once one has changed."""
     from .. import __file__ as fes_init
     from ..fdd.api import source_file
-    from ..files import digest, imported_beside
+    from ..files import imported_beside
 
     ours = Path(fes_init).resolve().parent
     out: dict[str, list[str]] = {}
@@ -188,13 +195,7 @@ def _plugin_hashes(graphs) -> dict[str, list[str]]:
             f = source_file(type(b))
             if f is None or is_design(b) or b.type_name in out or Path(f).resolve().is_relative_to(ours):
                 continue
-            hashes = []
-            for g in dict.fromkeys([Path(f), *imported_beside(f)]):
-                try:
-                    hashes.append(digest(g))
-                except OSError:  # a file gone since it was imported: its name stands in
-                    hashes.append(str(g))
-            out[b.type_name] = hashes
+            out[b.type_name] = _hashes(dict.fromkeys([Path(f), *imported_beside(f)]))
     return out
 
 
@@ -436,7 +437,7 @@ def run_campaign(
 def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_paths, max_attempts, t0):
     """:func:`run_campaign`'s work, this process holding the campaign's file."""
     folder = PartsFolder(parts_dir(output))
-    other = _format_of(output) if output.is_file() else None
+    other = format_of(output) if output.is_file() else None
     if other not in (None, FORMAT):
         raise UsageError(f"{output} exists and is not a campaign's results (its format is {other!r}): write "
                          "elsewhere, or remove it first")
@@ -541,18 +542,6 @@ def _complete_output(output: Path, plan: Plan) -> dict[str, int]:
     except OSError as exc:
         raise UsageError(f"{output} exists but cannot be read ({exc}); remove it") from None
     return {k: int(np.count_nonzero(st == k)) for k in sorted(set(st))}
-
-
-def _format_of(path: Path) -> str | None:
-    """The format attribute of HDF5 file ``path`` (``""`` where it has none), or None where it cannot be read as
-    HDF5 (damaged, or another kind of file: the resume says so)."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            return str(f.attrs.get("format", ""))
-    except (OSError, ValueError):
-        return None
 
 
 def _progress_bar(total: int, initial: int, progress: bool | None):
