@@ -243,6 +243,40 @@ def test_divergence_is_marked_per_run_and_others_go_on():
     np.testing.assert_allclose(r["u.y"][[0, 2], -1], 1 / (1 - np.array([0.1, 0.2]) * 2.0), rtol=1e-6)
 
 
+def test_divergence_names_the_output_the_nan_came_from():
+    """A block feeding a NaN into an integrator through a gain: the integrator's state diverges, and the run
+    names the block that made the NaN, not the gain that passed it on, nor the state it reached."""
+
+    class NanAfter(Block):
+        type_name = "t.nan_after"
+        time_varying = True
+
+        def __init__(self, params, c):
+            super().__init__(params, c)
+            self.add_input("u")
+            self.add_output("y", feedthrough=["u"])
+
+        def output(self, t, x, z, u):
+            y = np.ones(self.n_runs)
+            y[1] = np.nan if t >= 0.3 else 1.0  # run 1 only, from 0.3 s
+            return {"y": y}
+
+    g = Graph(0.01)
+    g.add(Clock(Params(), ctx("c", n=3)))
+    g.add(NanAfter(Params(), ctx("bad", n=3)))
+    g.add(Gain(Params(), ctx("g", n=3), k=2.0))
+    g.add(Integrator(Params(), ctx("i", n=3)))
+    g.connect("c.t", "bad.u")
+    g.connect("bad.y", "g.u")
+    g.connect("g.y", "i.u")
+    r = Engine(g).run(1.0)
+    assert r.diverged.tolist() == [False, True, False]
+    assert r.diverged_signal[1] == "i.state[0]"
+    assert r.diverged_source == ["", "bad.y", ""]
+    assert r.divergence(1) == f"diverged at t = {r.diverged_time[1]:g} s in i.state[0], from the output bad.y"
+    assert r.divergence(0) == ""
+
+
 def test_noise_is_batch_invariant_and_deterministic():
     def run(runs, seed=7):
         g = Graph(0.01)

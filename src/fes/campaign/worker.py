@@ -389,8 +389,7 @@ def simulate_chunk(db, task: ChunkTask) -> ChunkResult:
                 b.close()
     n = task.n_runs
     status = [DIVERGED if d else OK for d in result.diverged]
-    error = [f"diverged at t = {result.diverged_time[i]:g} s in {result.diverged_signal[i]}" if result.diverged[i]
-             else "" for i in range(n)]
+    error = [result.divergence(i) for i in range(n)]
     design_error = [["" for _ in designs] for _ in range(n)]
     for j, (b, g, rec) in enumerate(zip(designs, guards, recorders)):
         # a design block may contain its own failures per run (fes.fdd.api.DesignBlock does)

@@ -92,6 +92,9 @@ def _simulate(args) -> int:
         rounded = "" if duration == asked else f" ({asked:g} s rounded to whole {sc.base_step:g} s steps)"
         print(f"{sc.id}: {result.n_runs} run(s) x {duration:g} s{rounded} in {result.wall_time:.2f} s "
               f"({rate:,.0f} flight-s/s), {len(log)} signals -> {path}" + (f"; {n_div} diverged" if n_div else ""))
+        if n_div:
+            first = int(np.argmin(np.where(result.diverged, result.diverged_time, np.inf)))
+            print(f"  the first: run {int(result.run_indices[first])} {result.divergence(first)}")
     return 0
 
 

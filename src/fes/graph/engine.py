@@ -85,6 +85,9 @@ class SimulationResult:
         Time (s) at which it appeared (NaN for runs that did not diverge).
     diverged_signal:
         Name of the first block (and state index) found non-finite, ``""`` for healthy runs.
+    diverged_source:
+        Per diverged run, the output ``block.port`` the non-finite value came from where the signals tell: the
+        first, in the step's order, not finite while its block's inputs are (``""`` where none is, or healthy).
     """
 
     time: np.ndarray
@@ -97,6 +100,7 @@ class SimulationResult:
     n_steps: int
     wall_time: float = 0.0
     final_state: np.ndarray | None = field(default=None, repr=False)
+    diverged_source: list[str] = field(default_factory=list)
 
     @property
     def n_runs(self) -> int:
@@ -104,6 +108,15 @@ class SimulationResult:
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.signals[name]
+
+    def divergence(self, i: int) -> str:
+        """Run ``i``'s divergence in words (``""`` where it did not diverge)."""
+        if not self.diverged[i]:
+            return ""
+        text = f"diverged at t = {self.diverged_time[i]:g} s in {self.diverged_signal[i]}"
+        source = self.diverged_source[i] if self.diverged_source else ""
+        return text + (f", from the output {source}" if source and not
+                       self.diverged_signal[i].startswith(source.partition(".")[0] + ".") else "")
 
 
 class SignalView(Mapping):
@@ -304,6 +317,7 @@ class Engine:
         diverged = np.zeros(N, dtype=bool)
         diverged_time = np.full(N, np.nan)
         diverged_signal = [""] * N
+        diverged_source = [""] * N
         in_linear = {m for _, members in self._linear for m in members}
         stateful = [(name, sl) for name, sl in self._slices.items() if name not in self._own_rk4
                     and name not in in_linear]  # fmt: skip
@@ -360,7 +374,9 @@ class Engine:
                         # after which the per-run check finds nothing); the per-run check runs only then.
                         if not math.isfinite(_total(x, axis=None)):
                             bad = ~np.isfinite(x).all(axis=1)
+                            new = bad & ~diverged
                             self._mark_diverged(bad, diverged, diverged_time, diverged_signal, x, t + h)
+                            self._trace_sources(new, diverged_signal, diverged_source, sig)
                     z.update(z_next)
         except FesError:
             raise
@@ -383,6 +399,7 @@ class Engine:
             diverged=diverged,
             diverged_time=diverged_time,
             diverged_signal=diverged_signal,
+            diverged_source=diverged_source,
             base_step=h,
             n_steps=n_steps,
             wall_time=wall,
@@ -569,6 +586,36 @@ class Engine:
                 if cols.size:
                     diverged_signal[i] = f"{name}.state[{int(cols[0])}]"
                     break
+
+    def _trace_sources(self, new, diverged_signal, source, sig) -> None:
+        """For the runs ``new`` that diverged in this step, the output their non-finite value came from (a
+        plugin's block fed the aircraft a NaN, say). The step's signals were computed from a finite state, so
+        of the blocks the diverged one reads from, directly or not, the first in the schedule's order whose
+        output is not finite while its inputs all are made it. Only the step a run diverges in pays for this."""
+        order = [(m, ps) for c in self.schedule.calls for m, ps in (c.members or ((c.block, c.ports),))]
+        finite = lambda key, i: bool(np.isfinite(sig[key][i]).all())  # noqa: E731
+        upstream = {}
+        for i in np.flatnonzero(new):
+            block = diverged_signal[i].partition(".")[0]
+            if block not in upstream:
+                upstream[block] = self._upstream(block)
+            for name, ports in order:
+                if name not in upstream[block]:
+                    continue
+                bad_port = next((p for p in ports if not finite((name, p), i)), None)
+                if bad_port is not None and all(finite(src, i) for _, src in self._inputs[name]):
+                    source[i] = f"{name}.{bad_port}"
+                    break
+
+    def _upstream(self, block: str) -> set[str]:
+        """``block`` and every block it reads from, directly or through others."""
+        seen, todo = {block}, [block]
+        while todo:
+            for _, (src, _) in self._inputs.get(todo.pop(), ()):
+                if src not in seen:
+                    seen.add(src)
+                    todo.append(src)
+        return seen
 
     def _check_outputs(self, b: Block, ports, out) -> None:
         if not isinstance(out, Mapping):

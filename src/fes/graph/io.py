@@ -9,7 +9,8 @@ Layout (open it with h5py without FES)::
     /runs/run_index        (n_runs,) int64
     /runs/diverged         (n_runs,) bool
     /runs/diverged_time    (n_runs,) float64, s (NaN where the run did not diverge)
-    /runs/diverged_signal  (n_runs,) str
+    /runs/diverged_signal  (n_runs,) str, the first state found not finite
+    /runs/diverged_source  (n_runs,) str, the output the non-finite value came from (block.port), where told
     /parameters/<record.param>  (n_runs, *shape) float64, the per-run values in SI
 """
 
@@ -63,6 +64,8 @@ def write_simulation(
         runs.create_dataset("diverged", data=result.diverged)
         runs.create_dataset("diverged_time", data=result.diverged_time)
         runs.create_dataset("diverged_signal", data=np.array(result.diverged_signal, dtype=h5py.string_dtype()))
+        source = result.diverged_source or [""] * result.n_runs
+        runs.create_dataset("diverged_source", data=np.array(source, dtype=h5py.string_dtype()))
         pg = f.create_group("parameters")
         for name, v in (parameters or {}).items():
             pg.create_dataset(name, data=v)
