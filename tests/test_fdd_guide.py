@@ -57,3 +57,10 @@ def test_the_guides_design_type_and_tuned_record_load_and_assemble(tmp_path):
     blk = cls(params, ctx)
     assert blk.design_name == "jam_monitor" and blk.alarm_names == ["jam.act_ail_li"]
     assert blk.settings["threshold"][0] == np.deg2rad(0.35) and blk.settings["time_constant"][0] == 0.15
+
+
+def test_the_guides_linear_figures_are_what_fes_designs_linear_prints(capsys):
+    (console,) = [b for b in blocks("console") if "fes designs linear" in b]
+    command, *shown = console.strip().splitlines()
+    assert main(command.removeprefix("$ fes ").split()) == 0
+    assert capsys.readouterr().out.strip().splitlines() == shown

@@ -26,6 +26,23 @@ def register(sub) -> None:
     q.add_argument("design", help="registered name, module:Class or path/to/file.py:Class")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_show)
+    q = dsub.add_parser("linear", help="Varga's linear figures of a state-space filter on the design model",
+                        description="The internal form of a linear residual filter on the global filters' lateral "
+                        "design model: each surface panel's fault gain, the structure matrix, the decoupling from "
+                        "the commands, the fault sensitivity condition and the fault-to-noise gap (A. Varga, "
+                        "Solving Fault Diagnosis Problems, 2017; docs/designs.md). FILTER is a filter file (.npz, "
+                        ".mat), an fdd.statespace record of the database or a design with a state-space filter "
+                        "(hinf_global).")
+    q.add_argument("design", metavar="FILTER")
+    add_db_option(q)
+    q.add_argument("--trim", action="append", default=[], metavar="ID",
+                   help="linearise the database's aircraft at this initial.trim record (repeatable; default: the "
+                   "shipped design model, at trim_rcam_design)")
+    q.add_argument("--tolerance", type=float, default=None, metavar="FRACTION",
+                   help="a residual responds to a fault whose gain is over this fraction of the largest (default "
+                   "1e-4)")
+    q.add_argument("--json", action="store_true", help="print JSON")
+    q.set_defaults(func=_linear)
     p.set_defaults(func=lambda args: _list(args) if args.designs_command is None else 0, json=False)
 
     p = sub.add_parser(
@@ -107,6 +124,83 @@ def _show(args) -> int:
         default = "required" if s["default"] is None else f"default {s['default']} {s['unit']}"
         print(f"  setting {k}: {default}" + (f" - {s['description']}" if s["description"] else ""))
     return 0
+
+
+def _linear(args) -> int:
+    from .linear_figures import TOLERANCE, linear_figures
+    from .reference.lateral import lateral_model, load_model, shipped_model_path
+
+    filt, name = _statespace_filter(args)
+    tolerance = TOLERANCE if args.tolerance is None else args.tolerance
+    if not math.isfinite(tolerance) or not 0 < tolerance < 1:
+        raise UsageError(f"--tolerance must be between 0 and 1, got {args.tolerance:g}")
+    if args.trim:
+        from ..db import load
+
+        db = load(args.db)
+        models = [lateral_model(db, trim) for trim in args.trim]
+    else:
+        models = [load_model(shipped_model_path())]
+    results = [(m, linear_figures(filt, m, tolerance)) for m in models]
+    if args.json:
+        print(json.dumps([{"design": name, "condition": m.condition, **r.as_dict()} for m, r in results], indent=2))
+        return 0
+    kind = "continuous" if filt.dt == 0 else f"discrete at {filt.dt:g} s"
+    reads = "modelled surface positions" if results[0][1].reads == "positions" else "commands"
+    print(f"{name}: {kind}, {filt.n_states} states, {filt.n_inputs} inputs (the measurements and the {reads}), "
+          f"{filt.n_outputs} residual(s)")
+    for m, r in results:
+        c = m.condition
+        print(f"on the design model at {c.get('trim', '?')} ({c.get('tas', float('nan')):g} m/s, "
+              f"{c.get('altitude', float('nan')):g} m, {c.get('mass', float('nan')):g} kg):")
+        w = max(len(s) for s in r.residuals)
+        print(f"  {'||R_f|| (R_f(0))':<{w + 2}}" + "".join(f"{p:>17}" for p in r.panels) + "   per rad of fault")
+        for i, res in enumerate(r.residuals):
+            print(f"  {res:<{w + 2}}" + "".join(f"{g:>8.3g} ({s:>6.3g})" for g, s in zip(r.fault_gain[i], r.steady_gain[i])))
+        print(f"  structure matrix (tolerance {r.tolerance:g} of the largest gain):")
+        for i, res in enumerate(r.residuals):
+            print(f"  {res:<{w + 2}}" + "".join(f"{v:>17d}" for v in r.structure[i]))
+        print(f"  decoupling from the commands, ||R_d|| / max ||R_f||: {r.decoupling:.3g}")
+        print(f"  fault sensitivity condition, min ||R_f,j|| / max ||R_f,j||: {r.sensitivity_condition:.3g}")
+        print(f"  fault-to-noise gap, min ||R_f,j|| / ||R_w||: {r.fault_to_noise_gap:.3g} (m/s)/rad "
+              f"(||R_w|| = {r.noise_gain:.3g}, the gusts in m/s and rad/s)")
+    return 0
+
+
+def _statespace_filter(args):
+    """The linear filter FILTER names (a file, an fdd.statespace record, a design that has one) and its name."""
+    from .statespace import StateSpaceDesignBlock, load_statespace
+
+    spec = args.design
+    path = Path(spec)
+    if path.suffix.lower() in (".npz", ".mat"):
+        return load_statespace(path), path.name
+    db = _database(args.db) if args.db is not None or ":" not in spec else None
+    if db is not None:
+        if spec in db and db[spec].type == StateSpaceDesignBlock.type_name:
+            from types import SimpleNamespace
+
+            from ..errors import AssemblyError
+            from ..graph.block import Params
+
+            rec = db[spec]
+            params = Params({k: p.value for k, p in rec.parameters.items()})
+            try:
+                design = StateSpaceDesignBlock.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+            except AssemblyError as exc:
+                raise UsageError("; ".join(p.message for p in exc.problems)) from None
+            return design.statespace_filter, spec
+    from .registry import design_from_spec
+
+    d = design_from_spec(spec, base_dir=Path.cwd())
+    try:
+        filt = getattr(d, "statespace_filter", None)
+    finally:
+        d.close()
+    if filt is None:
+        raise UsageError(f"design {spec!r} has no state-space filter (statespace_filter): the linear figures are "
+                         "for linear residual filters (a file, an fdd.statespace record, hinf_global)")
+    return filt, spec
 
 
 # -- check-design ---------------------------------------------------------------------------------------------------

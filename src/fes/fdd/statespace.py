@@ -348,6 +348,11 @@ class StateSpaceDesign(Design):
                                  "steady state: set initial to 'zero'")
             self._M = np.linalg.solve(eye - filt.A, filt.B)  # x_ss = M u
 
+    @property
+    def statespace_filter(self) -> StateSpaceFilter:
+        """The linear filter, for the linear figures (:mod:`.linear_figures`)."""
+        return self.filter
+
     def reset(self, n_runs, settings, ctx):
         f = self.filter
         p = f.n_outputs

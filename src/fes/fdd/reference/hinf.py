@@ -370,6 +370,11 @@ class HinfGlobal(GlobalFilter):
         self._file = load_statespace(path or shipped_filter_path())
         self.n_states = self._file.n_states + self.PREFILTER_STATES
 
+    @property
+    def statespace_filter(self):
+        """The filter file's linear filter (continuous), for the linear figures (:mod:`fes.fdd.linear_figures`)."""
+        return self._file
+
     def core(self, settings) -> LinearCore:
         f = self._file.discretised(self.sample_time, "zoh")
         return LinearCore(f.A, f.B, f.C, f.D)
