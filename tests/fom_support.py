@@ -39,16 +39,18 @@ def requirement(id="req", **params):
 
 
 def scenario(id, n_rows, duration=30.0, members=(), requirements=None, parameters=None, traces=None,
-             time=None, nominal_first=False):
+             time=None, nominal_first=False, trace_units=None):
     """A scenario's part of a results file: ``n_rows`` sampled runs, or with ``nominal_first`` its first the
     nominal one (which the figures of merit hold apart from the draws)."""
     return {"id": id, "n_rows": n_rows, "duration": duration, "members": list(members),
             "requirements": requirements, "parameters": parameters or {}, "traces": traces or {},
-            "time": np.zeros(0) if time is None else np.asarray(time, float), "nominal_first": nominal_first}
+            "time": np.zeros(0) if time is None else np.asarray(time, float), "nominal_first": nominal_first,
+            "trace_units": trace_units or {}}
 
 
-def design(id, alarms=("any",), sample_time=0.01, cost=None, estimates=(), settings=None, evaluation=""):
-    return {"id": id, "alarm_names": list(alarms), "sample_time": sample_time,
+def design(id, alarms=("any",), sample_time=0.01, cost=None, estimates=(), settings=None, evaluation="",
+           closed_loop=False):
+    return {"id": id, "alarm_names": list(alarms), "sample_time": sample_time, "closed_loop": closed_loop,
             "cost": cost if cost is not None else {"states": 2, "inputs": 3, "outputs": 2},
             "estimate_names": list(estimates), "settings": settings or {}, "evaluation": evaluation}
 
@@ -113,7 +115,7 @@ def write_results(path, scenarios, designs, events=(), masking_time=0.0, run_sta
         dg.create_dataset("name", data=_strs(d["id"] for d in designs), dtype=STR)
         dg.create_dataset("version", data=_strs("1" for _ in designs), dtype=STR)
         dg.create_dataset("type", data=_strs("fdd.design" for _ in designs), dtype=STR)
-        dg.create_dataset("closed_loop", data=np.zeros(len(designs), bool))
+        dg.create_dataset("closed_loop", data=np.array([d.get("closed_loop", False) for d in designs], bool))
         for k in ("alarm_names", "estimate_names", "cost", "settings"):
             dg.create_dataset(k, data=_strs(json.dumps(d[k]) for d in designs), dtype=STR)
         for k, default in (("residual_names", ["r"]), ("residual_units", [])):
@@ -150,7 +152,7 @@ def write_results(path, scenarios, designs, events=(), masking_time=0.0, run_sta
                 pg.create_dataset(k, data=np.asarray(v, float))
             tg = sg.create_group("traces")
             for k, v in s["traces"].items():
-                tg.create_dataset(k, data=np.asarray(v, np.float32))
+                tg.create_dataset(k, data=np.asarray(v, np.float32)).attrs["unit"] = s["trace_units"].get(k, "")
     return path
 
 

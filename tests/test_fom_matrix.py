@@ -137,3 +137,40 @@ def test_detection_time_without_a_bound_says_what_was_not_detected(tmp_path):
     assert fast["detection time"]["status"] == MET and fast["detection time"]["note"] == "within the window"
     assert slow["detection time"]["status"] == NOT_MET
     assert slow["detection time"]["note"] == f"{N - 2} run(s) not detected within the window"
+
+
+def test_tracking_scores_the_flight_a_closed_loop_design_keeps(tmp_path):
+    """The largest |signal - reference| from the onset (the masking time when fault-free; without a reference,
+    the signal's own value there) to the end, against the requirement's bound: the closed-loop design's cell,
+    n/a for a passive one; what happened before the onset does not count."""
+    import numpy as np
+
+    t = np.arange(31.0)
+    cmd = np.full((3, t.size), 1000.0)
+    dev = np.zeros((3, t.size))
+    dev[0, t < 10] = 100.0  # before the onset: not scored
+    dev[0, 20], dev[1, 25], dev[2, 10] = 5.0, 20.0, -30.0  # the onset's own sample counts
+    track = requirement("req_track", tracking_signal="ac.h", tracking_reference="ac.h_cmd", tracking_error=25.0)
+    jam = scenario("jam", 3, duration=30.0, members=[fault("f", onset=10.0)], requirements=[track], time=t,
+                   traces={"ac.h": cmd + dev, "ac.h_cmd": cmd}, trace_units={"ac.h": "m"})
+    level = np.full((2, t.size), 500.0)
+    level[:, 3] = 550.0  # in the masking time
+    level[0, 20], level[1, 8] = 507.0, 498.0
+    hold = requirement("req_hold", tracking_signal="ac.h", tracking_error=10.0, masking_time=5.0)
+    free = scenario("free", 2, duration=30.0, requirements=[hold], time=t, traces={"ac.h": level})
+    designs = [design("ftfc", ("jam.act_x",), closed_loop=True), design("monitor", ("jam.act_x",))]
+    a = assess(write_results(tmp_path / "r.h5", [jam, free], designs))
+    cells = {(r["scenario"], r["design"]): r["cells"]["tracking"] for r in a.document["matrix"]["rows"]}
+    assert cells["jam", "ftfc"]["status"] == NOT_MET and cells["jam", "ftfc"]["value"].startswith("max 30 m (run 2)")
+    assert cells["free", "ftfc"]["status"] == MET and cells["free", "ftfc"]["value"].startswith("max 7 (run 3)")
+    assert cells["jam", "monitor"]["status"] == NA and cells["free", "monitor"]["status"] == NA
+    assert [r["tracking_error"] for r in a.per_run("ftfc")] == [5.0, 20.0, 30.0, 7.0, 2.0]
+    # a requirement without a tracking bound leaves the column out, as does one whose signal was not logged
+    # (then, for the closed-loop design, not met: the campaign did not log what the requirement scores)
+    other = scenario("other", 1, members=[fault("f", onset=10.0)], time=t,
+                     requirements=[requirement("req_x", tracking_signal="ac.nope", tracking_error=1.0)])
+    b = assess(write_results(tmp_path / "s.h5", [other, scenario("plain", 1, time=t)], designs))
+    cells = {(r["scenario"], r["design"]): r["cells"]["tracking"] for r in b.document["matrix"]["rows"]}
+    assert cells["other", "ftfc"]["status"] == NOT_MET and cells["other", "ftfc"]["value"] == "not logged"
+    assert cells["plain", "ftfc"]["status"] == NA
+    assert any("ac.nope not logged" in n for n in b.document["notes"])

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.14-1">
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.25-1">
   <description>The seed paper's scenarios on the B747 under altitude hold: an altitude step (its Figure 2),
     the identification flight, and the fault-free flight, actuator fault, instrument fault and uncontrolled
     disturbance, without and with the fault-tolerant controller (FTFC).</description>
@@ -55,6 +55,7 @@
       <link role="extends" to="b747_fault_free"/>
       <link role="member" to="b747_ftfc_loop"/>
       <link port="b747_allocation.select" to="b747_ftfc_select.y1"/>
+      <link role="requirement" to="req_b747_ftfc"/>
     </record>
     <record id="b747_ftfc_actuator_fault" type="scenario">
       <description>The primary elevator jams with the FTFC in the loop: control moves to the secondary.</description>
@@ -62,6 +63,7 @@
       <link role="extends" to="b747_actuator_fault"/>
       <link role="member" to="b747_ftfc_loop"/>
       <link port="b747_allocation.select" to="b747_ftfc_select.y1"/>
+      <link role="requirement" to="req_b747_ftfc"/>
     </record>
     <record id="b747_ftfc_instrument_fault" type="scenario">
       <description>The feedback instrument fails with the FTFC in the loop: the primary keeps control.</description>
@@ -69,6 +71,7 @@
       <link role="extends" to="b747_instrument_fault"/>
       <link role="member" to="b747_ftfc_loop"/>
       <link port="b747_allocation.select" to="b747_ftfc_select.y1"/>
+      <link role="requirement" to="req_b747_ftfc"/>
     </record>
     <record id="b747_ftfc_disturbance" type="scenario">
       <description>A gust with the FTFC in the loop: the primary keeps control.</description>
@@ -76,6 +79,26 @@
       <link role="extends" to="b747_disturbance"/>
       <link role="member" to="b747_ftfc_loop"/>
       <link port="b747_allocation.select" to="b747_ftfc_select.y1"/>
+      <link role="requirement" to="req_b747_ftfc_disturbance"/>
+    </record>
+  </table>
+  <table name="b747_requirements">
+    <record id="req_b747_ftfc" type="requirement">
+      <description>The FTFC in the loop keeps the altitude hold: the altitude within 50 m of its command from the
+        onset to the end (after the masking time in the fault-free flight; this project's bound), the fault
+        detected before the end of the run.</description>
+      <parameter name="tracking_signal" value="b747.altitude"/>
+      <parameter name="tracking_reference" value="b747_altitude_command.y"/>
+      <parameter name="tracking_error" value="50"/>
+    </record>
+    <record id="req_b747_ftfc_disturbance" type="requirement">
+      <description>The gust with the FTFC in the loop: no fault alarm (the MRFDI's disturbance flag is the right
+        diagnosis), the altitude kept within 50 m of its command as in req_b747_ftfc.</description>
+      <parameter name="false_alarms" value="0"/>
+      <parameter name="disturbance" value="1"/>
+      <parameter name="tracking_signal" value="b747.altitude"/>
+      <parameter name="tracking_reference" value="b747_altitude_command.y"/>
+      <parameter name="tracking_error" value="50"/>
     </record>
   </table>
   <table name="b747_identification_cases">

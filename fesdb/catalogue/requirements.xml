@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.15-1">
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.25-1">
   <description>Record types of the benchmark contract: what a design must achieve on a scenario, scored by the
     figures of merit (fes.fom.requirements reads these parameters from the records a scenario links in the
     role requirement).</description>
@@ -51,6 +51,19 @@
         <description>1: the scenario flies through a disturbance with healthy actuators and sensors (DIST); a
           design's disturbance class raised there, and no fault class, is the correct classification, and
           never a false alarm.</description>
+      </parameter>
+      <parameter name="tracking_signal" kind="text" default="">
+        <description>A logged signal record.port a closed-loop design must keep near its reference after the onset
+          (after the masking time in a fault-free run): the altitude a fault-tolerant controller keeps through an
+          actuator jam. Empty: no tracking requirement.</description>
+      </parameter>
+      <parameter name="tracking_reference" kind="text" default="">
+        <description>The logged signal record.port it is compared with (the altitude command); empty: its own
+          value at the onset.</description>
+      </parameter>
+      <parameter name="tracking_error" dimension="dimensionless" default="0" min="0">
+        <description>A bound on the largest |signal - reference| from the onset to the end, in the signal's SI
+          unit (0: none).</description>
       </parameter>
       <role name="source" types="reference.document"><description>Where the figures come from.</description></role>
     </type>

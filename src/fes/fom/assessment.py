@@ -102,6 +102,7 @@ class Assessment:
                 else bool(dr.classified[i] > 0.5),
                 "estimation_rms": None if dr.estimation_rms is None else dict(zip(dr.estimate_names,
                                                                                  dr.estimation_rms[i])),
+                "tracking_error": None if dr.tracking is None else dr.tracking[i],
             }))
         return rows
 
@@ -155,6 +156,8 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
                 continue
             part = dr.select(here)
             st = stats.summary(part)
+            if st["tracking"]:  # (in the tracked signal's unit, as logged)
+                st["tracking"]["unit"] = res.scenarios[sid].trace_units.get(ctx.requirements[sid].tracking_signal, "")
             app = applicable(res, ctx, d, sid)
             cells = mx.matrix_row(st, ctx.requirements[sid], app, info)
             st["applicable"] = app

@@ -21,6 +21,9 @@ design's own sample times:
   alarm does (a false alarm).
 - **estimation**: where a design outputs estimates and an estimate's name matches a fault parameter, the
   RMS error of the logged estimate against the parameter's per-run value from the detection to the end.
+- **tracking**: where the requirement sets one, the largest deviation of a logged signal from its reference
+  after the onset (:func:`tracking_error`): the flight a closed-loop design keeps. A property of the run, so of
+  the closed-loop design in it.
 - runs whose simulation diverged or failed, and runs in which the design failed, are excluded and counted;
   so is a scenario's nominal run where the scenario has sampled runs (the reference, not a draw).
 
@@ -64,6 +67,9 @@ class Context:
     notes: list[str] = field(default_factory=list)
     #: per run id: its scenario's requirement says ``disturbance`` (the correct diagnosis is a disturbance)
     disturbance: np.ndarray | None = None
+    #: per run id: the largest tracking error of its scenario's requirement (:func:`tracking_error`; NaN where
+    #: the requirement sets none or the signals were not logged)
+    tracking: np.ndarray | None = None
 
     @property
     def faulty(self) -> np.ndarray:
@@ -80,6 +86,7 @@ def context(res: CampaignResults) -> Context:
     label = np.full(n, "none", dtype=object)
     excited = np.full(n, np.nan)
     disturbance = np.zeros(n, dtype=bool)
+    tracking = np.full(n, np.nan)
     faults, reqs, notes = {}, {}, []
     for sid, sc in res.scenarios.items():
         rf = run_faults(sc)
@@ -101,7 +108,36 @@ def context(res: CampaignResults) -> Context:
         ex, why = excitation(sc, rf, end, req.excitation_threshold, command)
         excited[runs] = ex
         notes.extend(f"scenario {sid}: {w}" for w in why)
-    return Context(t_f, window, t_mask, t_end, label, excited, faults, reqs, notes, disturbance)
+        tracking[runs], why = tracking_error(sc, req, rf.t_f, t_mask[runs], command)
+        notes.extend(f"scenario {sid}: {w}" for w in why)
+    return Context(t_f, window, t_mask, t_end, label, excited, faults, reqs, notes, disturbance, tracking)
+
+
+def tracking_error(sc, req: Requirement, t_f: np.ndarray, t_mask: np.ndarray, trace) -> tuple[np.ndarray, list[str]]:
+    """Per row of scenario ``sc``: the largest ``|signal - reference|`` of the requirement's tracking over the
+    logged samples from the onset ``t_f`` (from ``t_mask`` in a fault-free row) to the end; without a
+    reference, the signal's value at the first of those samples. NaN everywhere where the requirement sets no
+    tracking or a signal was not logged (and why, in the notes)."""
+    out = np.full(sc.n_rows, np.nan)
+    if req.tracking_signal is None or req.tracking_error is None or sc.n_rows == 0:
+        return out, []
+    names = [req.tracking_signal] + ([req.tracking_reference] if req.tracking_reference else [])
+    missing = [n for n in names if n not in sc.trace_names]
+    if missing:
+        return out, [f"the tracking error is not scored: {', '.join(missing)} not logged (the campaign's log)"]
+    rows = np.arange(sc.n_rows)
+    t = np.asarray(sc.time, dtype=float)
+    y = np.asarray(trace(names[0], rows), dtype=float).reshape(sc.n_rows, len(t), -1)[:, :, 0]
+    start = np.where(np.isfinite(t_f), t_f, t_mask)
+    after = t[None, :] >= start[:, None] - EPS
+    first = np.argmax(after, axis=1)
+    if len(names) > 1:
+        ref = np.asarray(trace(names[1], rows), dtype=float).reshape(sc.n_rows, len(t), -1)[:, :, 0]
+    else:
+        ref = y[rows, first][:, None]
+    err = np.where(after, np.abs(y - ref), -np.inf)
+    out = np.where(after.any(axis=1), err.max(axis=1), np.nan)
+    return out, []
 
 
 @dataclass
@@ -147,6 +183,8 @@ class DesignRuns:
     classified: np.ndarray | None = None
     #: per entry: a run of a scenario whose requirement says ``disturbance`` (None: not known)
     disturbance: np.ndarray | None = None
+    #: per entry: the run's tracking error (NaN where not scored; None: not computed)
+    tracking: np.ndarray | None = None
 
     @property
     def scored(self) -> np.ndarray:
@@ -358,6 +396,7 @@ def _score_design(res: CampaignResults, ctx: Context, design: int) -> DesignRuns
         first_alarm=first_alarm, excited=excited, exposure_s=exposure, addressed=addressed,
         estimate_names=est_names, estimation_rms=est_rms, classified=classified,
         disturbance=None if ctx.disturbance is None else ctx.disturbance[run],
+        tracking=None if ctx.tracking is None else np.where(ok, ctx.tracking[run], np.nan),
     )
 
 

@@ -19,7 +19,7 @@ import math
 MET, NOT_MET, NA = "met", "not met", "n/a"
 
 #: figures of merit, the matrix's columns
-COLUMNS = ("false alarms", "missed detections", "detection time", "isolation", "estimation")
+COLUMNS = ("false alarms", "missed detections", "detection time", "isolation", "estimation", "tracking")
 
 
 def _cell(status: str, value: str, note: str = "") -> dict:
@@ -28,12 +28,35 @@ def _cell(status: str, value: str, note: str = "") -> dict:
 
 def matrix_row(stats: dict, req, applicable: bool, design: dict) -> dict[str, dict]:
     """The cells of one (scenario, design): ``column -> {status, value, note}``."""
+    cells = _detection_cells(stats, req, applicable)
+    cells["tracking"] = _tracking_cell(stats, req, design)
+    return cells
+
+
+def _tracking_cell(stats: dict, req, design: dict) -> dict:
+    """The flight kept: a closed-loop design's (a passive one does not fly the aircraft)."""
+    if req.tracking is None:
+        return _cell(NA, "", "no requirement")
+    if not design.get("closed_loop"):
+        return _cell(NA, "", "a passive design does not fly the aircraft")
+    tr = stats.get("tracking")
+    if stats["scored"] == 0:
+        return _cell(NA, "no scored run")
+    if not tr:
+        return _cell(NOT_MET, "not logged", req.tracking)
+    unit = f" {tr['unit']}" if tr.get("unit") not in (None, "", "1", "any") else ""
+    return _cell(MET if tr["max"] <= req.tracking_error else NOT_MET,
+                 f"max {tr['max']:.3g}{unit} (run {tr['worst_run']}), mean {tr['mean']:.3g}{unit}", req.tracking)
+
+
+def _detection_cells(stats: dict, req, applicable: bool) -> dict[str, dict]:
+    """The cells of the columns before ``tracking``."""
     cells = {}
     n = stats["scored"]
     fa = stats["false_alarm_runs"]
     if n == 0:
         why = ", ".join(f"{v} {k}" for k, v in stats["excluded"].items()) or "no run"
-        for c in COLUMNS:
+        for c in COLUMNS[:-1]:
             cells[c] = _cell(NOT_MET if c == "false alarms" else NA, "no scored run", why)
         return cells
     cells["false alarms"] = _cell(MET if fa["k"] <= req.false_alarms else NOT_MET, f"{fa['k']}/{fa['n']}",
@@ -41,7 +64,7 @@ def matrix_row(stats: dict, req, applicable: bool, design: dict) -> dict[str, di
     faulty = stats["faulty_runs"]
     if faulty == 0 or not applicable:
         why = "fault-free scenario" if faulty == 0 else "the design does not address this fault"
-        for c in COLUMNS[1:]:
+        for c in COLUMNS[1:-1]:
             cells[c] = _cell(NA, "", why)
         cl = stats.get("disturbance_classified")
         if faulty == 0 and cl is not None:

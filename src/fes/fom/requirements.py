@@ -28,6 +28,12 @@ scenario. Its parameters, all optional (SI values):
 ``disturbance``
     1: the scenario flies through a disturbance with healthy actuators and sensors (the DIST requirement):
     a design's ``disturbance`` class raised there, and no fault class, is the correct classification.
+``tracking_signal``, ``tracking_reference``, ``tracking_error``
+    The flight a closed-loop design must keep: the largest ``|signal - reference|`` (logged signals
+    ``block.port``; without a reference, the signal's value at the onset, or at the masking time in a
+    fault-free run) from the onset (the masking time) to the end, bounded by ``tracking_error`` in the signal's
+    SI unit: the altitude an altitude hold keeps through an actuator jam with the fault-tolerant control in the
+    loop.
 
 When several windows are given the smallest applies in each run; with none the window runs to the end of the
 run. A scenario without a requirement record gets :data:`DEFAULT` (and the report says so).
@@ -61,6 +67,9 @@ class Requirement:
     estimation_error: float | None = None
     excitation_threshold: float = 0.1 * DEG
     disturbance: bool = False
+    tracking_signal: str | None = None
+    tracking_reference: str | None = None
+    tracking_error: float | None = None
     description: str = ""
 
     def as_dict(self) -> dict:
@@ -70,7 +79,9 @@ class Requirement:
             "missed_detections_allowed": self.missed_detections, "masking_time_s": self.masking_time,
             "detection_time_s": self.detection_time, "isolation": self.isolation,
             "estimation_error": self.estimation_error, "excitation_threshold_rad": self.excitation_threshold,
-            "disturbance": self.disturbance, "description": self.description,
+            "disturbance": self.disturbance, "tracking_signal": self.tracking_signal,
+            "tracking_reference": self.tracking_reference, "tracking_error": self.tracking_error,
+            "description": self.description,
         }
 
     def summary(self, fault_free: bool = False) -> str:
@@ -80,6 +91,8 @@ class Requirement:
             parts = [f"{self.false_alarms} false-alarm run(s) allowed"]
             if self.disturbance:
                 parts.append("the disturbance is not a fault: a design's disturbance class is the right diagnosis")
+            if self.tracking is not None:
+                parts.append(self.tracking)
             return ("" if self.id else "default requirement: ") + ", ".join(parts)
         parts = []
         if self.detection_window is not None:
@@ -93,7 +106,17 @@ class Requirement:
         parts.append(f"{self.false_alarms} false-alarm run(s) and {self.missed_detections} missed allowed")
         if self.detection_time is not None:
             parts.append(f"max detection time {self.detection_time:g} s")
+        if self.tracking is not None:
+            parts.append(self.tracking)
         return ("" if self.id else "default requirement: ") + ", ".join(parts)
+
+    @property
+    def tracking(self) -> str | None:
+        """The tracking bound in words (None: the requirement sets none)."""
+        if self.tracking_signal is None or self.tracking_error is None:
+            return None
+        ref = self.tracking_reference or "its value at the onset"
+        return f"|{self.tracking_signal} - {ref}| <= {self.tracking_error:g}"
 
     def window(self, sc: ScenarioResults, rf: RunFaults) -> np.ndarray:
         """T_req per row (s): the smallest of the windows the record gives; ``inf`` where none applies."""
@@ -138,7 +161,8 @@ def _rate_limit(sc: ScenarioResults, actuator: str) -> np.ndarray:
 DEFAULT = Requirement()
 
 _REAL = ("detection_window", "detection_periods", "detection_angle", "masking_time", "detection_time",
-         "estimation_error", "excitation_threshold")
+         "estimation_error", "excitation_threshold", "tracking_error")
+_TEXT = ("tracking_signal", "tracking_reference")
 _COUNT = ("false_alarms", "missed_detections")
 
 
@@ -174,6 +198,10 @@ def from_record(record: dict) -> Requirement:
     dist = real("disturbance")
     if dist is not None:
         kw["disturbance"] = bool(dist > 0.5)
+    for name in _TEXT:
+        v = (params.get(name) or {}).get("value")
+        if isinstance(v, str) and v.strip():
+            kw[name] = v.strip()
     return Requirement(id=str(record.get("id")), description=str(record.get("description", "")), **kw)
 
 

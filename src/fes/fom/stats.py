@@ -130,6 +130,14 @@ def summary(dr: DesignRuns) -> dict:
         out["estimation"] = est
     else:
         out["estimation"] = None
+    out["tracking"] = None
+    if dr.tracking is not None:
+        e = dr.tracking[ok]
+        known = np.isfinite(e)
+        if known.any():
+            worst = int(np.argmax(np.where(known, e, -np.inf)))
+            out["tracking"] = {"n": int(known.sum()), "mean": float(e[known].mean()), "max": float(e[worst]),
+                               "worst_run": int(dr.run[ok][worst])}
     return out
 
 
