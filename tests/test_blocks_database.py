@@ -110,3 +110,82 @@ def test_a_record_without_a_required_parameter_is_refused_with_its_line(tmp_path
         load([shipped_database_dir(), path])
     msg = str(info.value)
     assert "bad.xml:" in msg and "'act'" in msg and "'tau'" in msg
+
+
+#: a plugin's block whose class names its ports otherwise than its catalogue type (x / out against u / y)
+MISMATCHED_PLUGIN = '''from fes.blocks._base import GenericBlock
+from fes.graph.block import register_block
+
+
+@register_block
+class Renamed(GenericBlock):
+    type_name = "test.renamed_ports"
+    held = True
+
+    def __init__(self, params, ctx):
+        super().__init__(params, ctx)
+        self.add_input("x")
+        self.add_output("out", feedthrough=("x",))
+
+    def output(self, t, x, z, u):
+        return {"out": u["x"].copy()}
+'''
+
+MISMATCHED_RECORDS = """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="test-1">
+  <catalogue>
+    <type name="test.renamed_ports">
+      <input name="u" unit="any"/>
+      <output name="y" unit="any" feedthrough="u"/>
+    </type>
+  </catalogue>
+  <table name="demo">
+    <record id="src" type="source.constant"/>
+    <record id="first" type="test.renamed_ports">
+      <link port="u" to="src.y"/>
+    </record>
+    <record id="second" type="test.renamed_ports">
+      <link port="u" to="first.y"/>
+    </record>
+    <record id="gain" type="math.gain">
+      <link port="u" to="second.y"/>
+    </record>
+    <record id="sc_renamed" type="scenario">
+      <parameter name="duration" value="0.1" unit="s"/>
+      <link role="member" to="src"/>
+      <link role="member" to="first"/>
+      <link role="member" to="second"/>
+      <link role="member" to="gain"/>
+    </record>
+  </table>
+</fesdb>
+"""
+
+
+@pytest.fixture(scope="module")
+def renamed(tmp_path_factory):
+    """The plugin and its records, in one folder for the module (a process registers a plugin's type once)."""
+    folder = tmp_path_factory.mktemp("renamed")
+    (folder / "renamed.py").write_text(MISMATCHED_PLUGIN)
+    (folder / "demo.xml").write_text(MISMATCHED_RECORDS)
+    return folder
+
+
+def mismatch_reported(folder) -> str:
+    return (f"{folder / 'demo.xml'}:11:5: class renamed.Renamed (renamed.py:6) declares input x / output out, which "
+            "the catalogue type test.renamed_ports (demo.xml:4) does not: it declares input u / output y "
+            "(/fesdb/table[demo]/record[first])")
+
+
+def test_a_class_whose_ports_are_not_its_catalogue_type_s_is_one_problem(renamed, capsys):
+    """The class's ports against its catalogue type, said once for the type (two records of it, each linked
+    by the catalogue's names) at the first record, with both lists and where each is written; none of the
+    links' and wires' messages that follow from it."""
+    from fes.cli import main
+
+    argv = ["simulate", "sc_renamed", "--db", str(shipped_database_dir()), "--db", str(renamed / "demo.xml"),
+            "--plugin", str(renamed / "renamed.py"), "-o", str(renamed / "out.h5"), "--quiet"]
+    assert main(argv) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"fes simulate: {mismatch_reported(renamed)}"]
+    assert not (renamed / "out.h5").exists()
+

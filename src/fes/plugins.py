@@ -21,6 +21,16 @@ def add_plugin_option(parser, workers: bool = False) -> None:
 _PLUGIN_DIGESTS: dict[str, str] = {}
 
 
+def module_shown(name: str) -> str:
+    """A module's name as its author knows it: a plugin file's stem (``my_blocks``), not the name it was
+    imported under (``fes_plugin_…``, from its path)."""
+    import sys
+
+    if name in _PLUGIN_DIGESTS:
+        return os.path.splitext(os.path.basename(sys.modules[name].__file__))[0]
+    return name
+
+
 def import_plugins(plugins: Sequence[str]) -> None:
     """Import modules (``package.module``) or files (``path/to/blocks.py``) that register blocks or designs,
     after FES's own blocks (so that a plugin's type that is one of theirs is refused, naming both).

@@ -19,11 +19,12 @@ line, before any step runs.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from ..db.model import Database, Record
+from ..db.model import Database, Record, RecordType
 from ..errors import AssemblyError, FesError, Location, Problem, ProblemList, from_user_code, raised
 from .block import Block, BlockContext, Params, block_class
 from .graph import Graph
@@ -422,30 +423,25 @@ def assemble(
             op = dict(f(init_rec, db, values, block_ids, n))
             _propagate(op, wires)
 
-    def params_of(rec: Record) -> Params:
-        return Params({
-            name: p.value if p.is_text else values.get(f"{rec.id}.{name}", _per_run(p.value, n, p.shape))
-            for name, p in rec.parameters.items()
-        })
-
-    attachments = {rid: [Attachment(a, params_of(a)) for a in recs] for rid, recs in attached.items()}
+    attachments = {rid: [Attachment(a, _params(a, values, n)) for a in recs] for rid, recs in attached.items()}
 
     def linked_of(rec: Record) -> dict[str, list[Attachment]]:
         out: dict[str, list[Attachment]] = {}
         for link in rec.links:
             if link.role is not None and link.to in db.records:
                 target = db[link.to]
-                out.setdefault(link.role, []).append(Attachment(target, params_of(target)))
+                out.setdefault(link.role, []).append(Attachment(target, _params(target, values, n)))
         return out
 
     graph = Graph(base_step=scenario.base_step)
+    mismatched: set[str] = set()  # types whose class's ports are not the catalogue's: said once
     for rid in block_ids:
         rec = db[rid]
         ctx = BlockContext(name=rid, n_runs=n, base_step=scenario.base_step, seed=seed, run_indices=runs,
                            operating_point=op, attachments=attachments.get(rid, []), noise=noise, quiet=quiet,
                            linked=linked_of(rec), location=rec.location)
         try:
-            block: Block = block_class(rec.type)(params_of(rec), ctx)
+            block: Block = block_class(rec.type)(_params(rec, values, n), ctx)
         except FesError as exc:
             problems.add(rec.location, f"record {rid!r} ({rec.type}): {exc.message}", "parameter")
             continue
@@ -453,6 +449,12 @@ def assemble(
             if not from_user_code(exc):
                 raise
             problems.add(rec.location, f"record {rid!r} ({rec.type}): its block raised {raised(exc)}", "block")
+            continue
+        mismatch = port_mismatch(block, db.types[rec.type])
+        if mismatch:  # left out of the graph: its links and wires would only say it again, port by port
+            if rec.type not in mismatched:
+                mismatched.add(rec.type)
+                problems.add(rec.location, mismatch, "port")
             continue
         graph.add(block, rec.location)
         for port, src in block.wiring().items():
@@ -468,6 +470,51 @@ def assemble(
     problems.raise_if_any(AssemblyError)
     graph.check()
     return Assembly(graph, scenario, values, op, runs, seed, attachments)
+
+
+def port_mismatch(block: Block, rtype: RecordType) -> str | None:
+    """Why ``block``'s ports are not its catalogue type's: the ports its class declares that the type does not
+    (records and scenarios link by the catalogue's names, so no link can reach them); None where there are
+    none. A type's port the class leaves out is no mismatch: a block may declare an optional one only where it
+    is used (FTFC's estimates), and a link to it is refused at the link."""
+    inputs = [p for p in block.inputs if rtype.input(p) is None]
+    outputs = [p for p in block.outputs if rtype.output(p) is None]
+    if not inputs and not outputs:
+        return None
+    where = f"{Path(rtype.location.file).name}:{rtype.location.line}"
+    return (f"class {_class_shown(type(block))} declares {_ports(inputs, outputs)}, which the catalogue type "
+            f"{rtype.name} ({where}) does not: it declares {_ports(list(rtype.inputs), list(rtype.outputs), True)}")
+
+
+def _ports(inputs: list[str], outputs: list[str], every: bool = False) -> str:
+    """``inputs x, z / output out``; with ``every``, ``no inputs`` for a side without ports too."""
+    sides = [f"{what}{'s' if len(names) > 1 else ''} {', '.join(names)}" if names else f"no {what}s"
+             for what, names in (("input", inputs), ("output", outputs)) if names or every]
+    return " / ".join(sides)
+
+
+def _class_shown(cls: type) -> str:
+    """``module.Class (file.py:line)``, a plugin file's module by the file's name."""
+    import inspect
+
+    from ..plugins import module_shown
+
+    name = f"{module_shown(cls.__module__)}.{cls.__qualname__}"
+    try:
+        lines, first = inspect.getsourcelines(cls)
+    except (OSError, TypeError):  # no source to point at (a class made at run time)
+        return name
+    line = first + next(i for i, text in enumerate(lines) if text.lstrip().startswith("class "))  # past decorators
+    return f"{name} ({Path(inspect.getsourcefile(cls)).name}:{line})"
+
+
+def _params(rec: Record, values: Mapping[str, np.ndarray], n: int) -> Params:
+    """A record's parameters for a block of ``n`` runs: text as it is, reals from ``values`` (``record.param``
+    -> per-run array) where sampled, else its value for every run."""
+    return Params({
+        name: p.value if p.is_text else values.get(f"{rec.id}.{name}", _per_run(p.value, n, p.shape))
+        for name, p in rec.parameters.items()
+    })
 
 
 def _param_shape(db: Database, qualified: str) -> tuple[int, ...]:
