@@ -189,3 +189,10 @@ def test_a_class_whose_ports_are_not_its_catalogue_type_s_is_one_problem(renamed
     assert capsys.readouterr().err.strip().splitlines() == [f"fes simulate: {mismatch_reported(renamed)}"]
     assert not (renamed / "out.h5").exists()
 
+
+def test_validate_with_the_plugin_reports_its_class_s_ports_as_the_flight_does(renamed, capsys):
+    from fes.cli import main
+
+    assert main(["validate", str(shipped_database_dir()), str(renamed / "demo.xml"),
+                 "--plugin", str(renamed / "renamed.py")]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [mismatch_reported(renamed), "fes validate: 1 problem"]

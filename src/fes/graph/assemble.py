@@ -508,6 +508,40 @@ def _class_shown(cls: type) -> str:
     return f"{name} ({Path(inspect.getsourcefile(cls)).name}:{line})"
 
 
+def class_port_problems(db: Database) -> list[Problem]:
+    """``fes validate``'s check of the block classes FES does not ship (a plugin's, an installed package's)
+    against their catalogue types (:func:`port_mismatch`), once per type: each member of a scenario to fly
+    whose type is such a class's is built alone, at its nominal values for one run and the scenario's base
+    step. A block that needs more of the scenario to be built (its trim, its attachments) is left to the
+    assembly, which reports it at its record."""
+    from ..db import sampling
+    from .block import _own
+
+    problems: list[Problem] = []
+    checked: set[str] = set()
+    for sid in scenario_ids(db):
+        try:
+            sc = resolve_scenario(db, sid)
+        except AssemblyError:  # (scenario_problems reports it)
+            continue
+        for rid in sc.members:
+            rec = db[rid]
+            cls = block_class(rec.type)
+            if cls is None or _own(cls) or rec.type in checked:
+                continue
+            values = {k: _per_run(v, 1, _param_shape(db, k)) for k, v in sampling.sample(db, [rid]).items()}
+            ctx = BlockContext(name=rid, n_runs=1, base_step=sc.base_step, location=rec.location)
+            try:
+                block = cls(_params(rec, values, 1), ctx)
+            except Exception:  # noqa: BLE001 - it needs more of a scenario: its flight reports it
+                continue
+            checked.add(rec.type)
+            mismatch = port_mismatch(block, db.types[rec.type])
+            if mismatch:
+                problems.append(Problem(rec.location, mismatch, "port"))
+    return problems
+
+
 def _params(rec: Record, values: Mapping[str, np.ndarray], n: int) -> Params:
     """A record's parameters for a block of ``n`` runs: text as it is, reals from ``values`` (``record.param``
     -> per-run array) where sampled, else its value for every run."""
