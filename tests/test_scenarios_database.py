@@ -267,6 +267,21 @@ def test_a_scenario_flown_at_each_runs_own_point_says_so(capsys):
     assert "each run's own point of trim_lti_grid (initial.lti_grid)" in out and "nan" not in out
 
 
+def test_the_b747_scenarios_list_the_trim_they_start_from_and_their_gust(capsys):
+    """The B747 flies from its linear model's trim (it names no initial record), and its disturbance is a gust
+    doublet wired into the aircraft's gust input, not a wind record: the listing names both, the JSON too."""
+    assert main(["scenarios", "b747_disturbance", "b747_fault_free"]) == 0
+    out = capsys.readouterr().out
+    assert "235.9 m/s at 12192 m (the trim of b747), 420 s; wind b747_gust (source.doublet on b747.gust_u);" in out
+    assert out.count("wind b747_gust") == 1 and "; wind -;" in out  # the fault-free flight's still air
+    assert main(["scenarios", "--json", "b747_disturbance", "sc_gust_lateral"]) == 0
+    b747, rcam = json.loads(capsys.readouterr().out)
+    assert b747["disturbances"] == [{"id": "b747_gust", "type": "source.doublet", "inputs": ["b747.gust_u"]}]
+    assert b747["wind"] == [] and b747["flight_condition"]["id"] == "b747"
+    assert b747["flight_condition"]["tas"] == pytest.approx(235.9)
+    assert rcam["disturbances"] == [] and [w["id"] for w in rcam["wind"]] == ["gust_lateral"]
+
+
 def test_a_requirement_without_a_masking_time_says_it_takes_the_campaign_s():
     from fes.db import load
     from fes.systems.cli import requirement_summary

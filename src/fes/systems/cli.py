@@ -17,8 +17,9 @@ _DEG = 180.0 / np.pi
 def register(sub) -> None:
     p = sub.add_parser("scenarios", help="list the scenarios: fault, flight condition, wind, requirement",
                        description="List the scenarios of the database (those a design is run on: bases that "
-                       "other scenarios extend are left out) with their fault, flight condition, wind, "
-                       "manoeuvres, duration and requirement.")
+                       "other scenarios extend are left out) with their fault, flight condition, wind (and the "
+                       "other sources wired into the aircraft's gust inputs), manoeuvres, duration and "
+                       "requirement.")
     p.add_argument("scenario", nargs="*", help="only these scenarios")
     add_db_option(p)
     p.add_argument("--json", action="store_true", help="print the list as JSON")
@@ -26,7 +27,8 @@ def register(sub) -> None:
 
 
 def describe_scenario(db, scenario_id: str) -> dict:
-    """A scenario's fault, flight condition, wind, manoeuvres, duration and requirement, as plain data (SI)."""
+    """A scenario's fault, flight condition, wind, the other disturbances wired into the aircraft's gust inputs,
+    manoeuvres, duration and requirement, as plain data (SI)."""
     from ..graph.assemble import resolve_scenario
 
     sc = resolve_scenario(db, scenario_id)
@@ -59,6 +61,11 @@ def describe_scenario(db, scenario_id: str) -> dict:
                      "altitude": _number(init.get("altitude")),
                      "gamma_deg": float(np.asarray(init.get("gamma", 0.0))) * _DEG,
                      "turn_rate_deg_s": float(np.asarray(init.get("turn_rate", 0.0))) * _DEG}
+    else:
+        trim = _trim_point(db, sc.members)
+        if trim is not None:  # its states are deviations from a level cruise, zero at the start
+            condition = {"id": trim.id, "type": trim.type, "tas": _number(trim.get("airspeed")),
+                         "altitude": _number(trim.get("altitude")), "gamma_deg": 0.0, "turn_rate_deg_s": 0.0}
     requirement = None
     for link in _requirement_links(db, scenario_id):
         req = db[link]
@@ -68,8 +75,39 @@ def describe_scenario(db, scenario_id: str) -> dict:
             requirement["masking_time"] = None  # none of its own: the campaign's (as the summary says)
         break
     return {"id": scenario_id, "description": db[scenario_id].description, "faults": faults,
-            "flight_condition": condition, "wind": winds, "manoeuvres": manoeuvres,
+            "flight_condition": condition, "wind": winds, "disturbances": _disturbances(db, sc),
+            "manoeuvres": manoeuvres,
             "duration_s": sc.duration, "base_step_s": sc.base_step, "requirement": requirement}
+
+
+def _trim_point(db, members: list[str]):
+    """The aircraft record of a flight that names no initial condition because its model is linear about a
+    trim it holds (the B747's airspeed and altitude), or None."""
+    for rid in members:
+        rec = db[rid]
+        if rec.type.startswith("aircraft.") and "airspeed" in rec.parameters and "altitude" in rec.parameters:
+            return rec
+    return None
+
+
+def _disturbances(db, sc) -> list[dict]:
+    """The records other than wind records wired into the aircraft's gust and wind inputs (the B747's gust
+    doublet on ``b747.gust_u``), by the scenario's rewiring or else the aircraft record's own link, with the
+    inputs each feeds; a source of zero (still air) disturbs nothing."""
+    out: dict[str, dict] = {}
+    for aid in sc.members:
+        aircraft = db[aid]
+        if not aircraft.type.startswith("aircraft."):
+            continue
+        links = aircraft.port_links()
+        for port in db.types[aircraft.type].inputs:
+            to = sc.rewires.get((aid, port)) or (links[port].to if port in links else None)
+            src = db.records.get(to.rpartition(".")[0]) if to and port.startswith(("gust", "wind")) else None
+            if src is None or src.type == "atmosphere.wind" or (
+                    src.type == "source.constant" and not np.any(np.asarray(src.get("value", 0.0)))):
+                continue
+            out.setdefault(src.id, {"id": src.id, "type": src.type, "inputs": []})["inputs"].append(f"{aid}.{port}")
+    return list(out.values())
 
 
 def _requirement_links(db, scenario_id: str) -> list[str]:
@@ -172,7 +210,10 @@ def _scenarios(args) -> int:
         else:
             cond = f"{fc['tas']:g} m/s at {fc['altitude']:g} m" + (f", gamma {fc['gamma_deg']:g} deg"
                                                                   if fc.get("gamma_deg") else "")
-        wind = ", ".join(w["id"] for w in r["wind"]) or "-"
+            if fc["type"].startswith("aircraft."):
+                cond += f" (the trim of {fc['id']})"
+        wind = ", ".join([w["id"] for w in r["wind"]] + [f"{d['id']} ({d['type']} on {', '.join(d['inputs'])})"
+                                                         for d in r["disturbances"]]) or "-"
         req = r["requirement"]["summary"] if r["requirement"] else "(no requirement record)"
         print(f"{r['id']}")
         print(f"    fault:       {fault or 'none'}")
