@@ -321,6 +321,91 @@ def test_setting_defaults_in_units_reach_the_design_in_si():
     assert Setting(None, "rad", shape=(3,)).required and Setting(None, "rad", shape=(3,)).shape == (3,)
 
 
+def test_setting_bounds_are_in_its_unit_and_refuse_what_is_not_finite():
+    time = Setting(0.2, "s", minimum=0)
+    assert time.bounds == ">= 0 s" and time.check(0.0) is None and time.check(np.zeros((4,))) is None
+    assert time.check(-1.0) == "must be >= 0 s, got -1 s"
+    assert time.check(-0.06, "ms") == "must be >= 0 s, got -60 ms"
+    assert time.check(np.nan) == "must be a finite number >= 0 s, got nan"
+    assert Setting(1.0, "s", positive=True).check(0.0) == "must be > 0 s, got 0 s"
+    forgetting = Setting(0.99, positive=True, maximum=1)
+    assert forgetting.bounds == "in (0, 1]" and forgetting.check(1.0) is None
+    assert forgetting.check(2.0) == "must be in (0, 1], got 2"
+    assert Setting(0.0, "1").check(np.inf) == "must be a finite number, got inf"  # unbounded, still finite
+    thresholds = Setting([0.5, 0.5, 0.5], "deg", minimum=0)  # every element, shown in the setting's unit
+    per_run = np.deg2rad([[0.1, 0.2, 0.3], [0.1, -0.2, 0.3]])
+    assert thresholds.check(per_run) == "must be >= 0 deg, got -0.2 deg (element 1)"
+    assert Setting(1.0, "deg", minimum=-25, maximum=25).check(np.deg2rad(25.0)) is None  # as given in deg
+
+
+def test_declared_bounds_are_checked_with_the_declarations():
+    def problems(**settings):
+        return "\n".join(declaration_problems(type("Bounded", (D.TrackingMonitor,), {"settings": settings})()))
+
+    assert problems(window=Setting(-1.0, "s", minimum=0)).endswith(
+        "setting 'window': its default must be >= 0 s, got -1 s")
+    assert "minimum (1) must be less than maximum (0)" in problems(k=Setting(None, minimum=1, maximum=0))
+    assert "positive, yet its maximum is 0" in problems(k=Setting(None, positive=True, maximum=0))
+    assert "minimum must be a finite number in s or None, got '0'" in problems(k=Setting(1.0, "s", minimum="0"))
+
+
+def test_a_record_setting_out_of_bounds_is_refused_at_assembly_with_the_run_that_drew_it(db):
+    rec = _record("negative", "../designs.py:TrackingMonitor", confirmation_time=-0.5)
+    with pytest.raises(AssemblyError) as e:
+        _assemble_with(db, rec)
+    msg = str(e.value)
+    assert "fdd_fixture.xml:1:1" in msg and "design record 'negative': setting 'confirmation_time' of design " \
+        "'tracking_monitor' must be >= 0 s, got -0.5 s" in msg and "in run" not in msg
+    # a threshold drawn per run: the run (its index in the campaign) that drew one out of bounds
+    ctx = BlockContext("drawn", 4, 0.01, run_indices=np.array([7, 8, 9, 10]))
+    params = Params({"threshold": np.array([0.1, 0.2, -0.1, 0.3])})
+    with pytest.raises(AssemblyError, match=r"setting 'threshold' of design 'tracking_monitor' must be >= 0, "
+                                            r"got -0.1 in run 9"):
+        DesignBlock(params, ctx, D.TrackingMonitor(), bus=Bus.from_signals("b", ["cmd.y", "act.y"]))
+
+
+def test_validate_names_the_line_of_a_design_record_out_of_bounds(tmp_path, capsys):
+    from fdd_support import CATALOGUE, DESIGNS, FIXTURE
+
+    from fes.cli import main
+
+    tuned = tmp_path / "tuned.xml"
+    tuned.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="tuned">
+    <record id="d_negative" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="confirmation_time" value="-60" unit="ms"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+    <record id="d_spread" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="threshold" value="0.02">
+        <uncertainty distribution="normal" sigma="0.01"/>
+      </parameter>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+    <record id="d_drawn_above_zero" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="time_constant" value="0.2" unit="s">
+        <uncertainty distribution="lognormal" sigma="0.1"/>
+      </parameter>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    assert main(["validate", str(CATALOGUE), str(FIXTURE)]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(CATALOGUE), str(FIXTURE), str(tuned)]) == 2
+    err = capsys.readouterr().err
+    assert f"{tuned}:6:7: design record 'd_negative': setting 'confirmation_time' of design 'tracking_monitor' " \
+           "must be >= 0 s, got -60 ms" in err
+    assert f"{tuned}:12:9: design record 'd_spread': setting 'threshold' of design 'tracking_monitor' must be " \
+           ">= 0, but its normal uncertainty draws from [-inf, inf] (use truncnormal" in err
+    assert "d_drawn_above_zero" not in err and "fes validate: 2 problems" in err
+
+
 def test_bus_record_checks_every_column():
     rec = Record("b", "bus", "t", {
         "signals": Parameter("signals", "a.y a.y bad"), "units": Parameter("units", "deg furlong"),

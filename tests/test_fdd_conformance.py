@@ -136,6 +136,43 @@ def test_cli_set_overrides_and_is_checked(capsys):
     assert "the value given is angle" in err
 
 
+@pytest.mark.parametrize("given, message", [
+    ("confirmation_time=-1s", "--set confirmation_time=-1s: setting 'confirmation_time' of design "
+                              "'tracking_monitor' must be >= 0 s, got -1 s"),
+    ("time_constant=0ms", "--set time_constant=0ms: setting 'time_constant' of design 'tracking_monitor' must be "
+                          "> 0 s, got 0 s"),
+    # not "the value given is dimensionless": a NaN has no dimension, and no setting takes it
+    ("threshold=nan", "--set threshold=nan: setting 'threshold' of design 'tracking_monitor' must be a finite "
+                      "number >= 0, got nan"),
+    ("confirmation_time=infs", "must be a finite number >= 0 s, got inf"),
+])
+def test_cli_set_out_of_bounds_or_not_finite_is_refused_with_exit_2(given, message, capsys):
+    code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--duration", "1", "--set", given])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and "Traceback" not in err, err
+
+
+def test_cli_refuses_a_design_record_out_of_bounds_at_its_line_unless_set_overrides_it(tmp_path, capsys):
+    tuned = tmp_path / "tuned.xml"
+    tuned.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="tuned">
+    <record id="d_negative" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="confirmation_time" value="-60" unit="ms"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    args = ["check-design", "d_negative", *db_args(), "--db", str(tuned), "--runs", "2", "--duration", "1"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert f"{tuned}:6:7: design record 'd_negative': setting 'confirmation_time' of design 'tracking_monitor' " \
+           "must be >= 0 s, got -60 ms" in err
+    assert main([*args, "--set", "confirmation_time=60ms"]) == 0, capsys.readouterr().out
+
+
 def test_cli_set_fills_a_one_element_setting_with_a_number(capsys):
     """hinf_global's threshold is declared (1,): one number, as docs/designs.md shows, fills it."""
     code = main(["check-design", "hinf_global", "--set", "threshold=0.3deg", "--runs", "2", "--duration", "1"])

@@ -1,6 +1,7 @@
 """Finding designs: an installed package's entry point, module:Class, path/file.py:Class, and the errors."""
 
 import importlib
+import json
 import os
 import subprocess
 import sys
@@ -149,7 +150,11 @@ def test_cli_designs_show(capsys):
     assert main(["designs", "show", f"{DESIGNS}:TrackingMonitor"]) == 0
     out = capsys.readouterr().out
     assert "tracking_monitor 1.2 by FES tests" in out and "inputs: cmd.y, act.y" in out
-    assert "setting confirmation_time: default 0.1 s" in out
+    assert "setting confirmation_time: default 0.1 s, >= 0 s" in out
+    assert "setting time_constant: default 0.15 s, > 0 s - lag of the command model" in out
+    assert main(["designs", "show", f"{DESIGNS}:TrackingMonitor", "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)["settings"]["time_constant"]
+    assert (shown["minimum"], shown["maximum"], shown["positive"]) == (None, None, True)
     assert main(["designs", "show", "no_such_design"]) == 2
 
 

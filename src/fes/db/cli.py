@@ -65,14 +65,16 @@ def _load(paths):
 
 
 def cmd_validate(args) -> int:
+    from ..fdd.api import setting_problems
     from ..fdd.statespace import record_problems
     from ..graph.assemble import scenario_problems
 
     import_plugins(args.plugin)  # (a plugin's blocks and fault modes are types validate must know)
     try:
         database = _load([*args.paths, *args.db])
-        # the scenarios as wholes, and the state-space designs' filter files, once every record holds
-        problems = scenario_problems(database) + record_problems(database)
+        # the scenarios as wholes, the state-space designs' filter files and the design records' settings against
+        # their designs' bounds, once every record holds
+        problems = scenario_problems(database) + record_problems(database) + setting_problems(database)
     except DatabaseError as exc:
         problems = exc.problems
     if problems:

@@ -10,7 +10,7 @@ A design is a Python class. It declares who it is and what it reads and produces
         inputs = ("fcl.ail_li_cmd", "act_ail_li.rod")   # bus signals, record.port
         residuals = ("tracking_error",)
         alarms = ("jam.act_ail_li",)        # fault class and target per alarm; "any" for a global alarm
-        settings = {"threshold": Setting(0.5, "deg")}   # tuning, overridable by the design record
+        settings = {"threshold": Setting(0.5, "deg", minimum=0)}   # tuning, overridable by the design record
 
 and computes, for every run of a batch at once (arrays with the run index first):
 
@@ -42,7 +42,7 @@ import math
 import numbers
 import re
 import time as _time
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar, Mapping, Sequence
 
@@ -105,18 +105,29 @@ class AlarmClass:
 
 @dataclass(frozen=True)
 class Setting:
-    """A tuning parameter of a design: its default (written in ``unit``), unit, meaning and shape.
+    """A tuning parameter of a design: its default (written in ``unit``), unit, meaning, shape and bounds.
 
     A design record overrides it by a parameter of the same name, in any unit of the same dimension; the design
     always receives SI values (``Setting(0.5, "deg").si == 0.00872...``), one per run. ``default=None`` makes
     the setting required (then give ``shape``, default scalar). A scalar given for a vector setting applies to
     every element.
+
+    The bounds hold for every element, in ``unit``: ``minimum`` and ``maximum`` are inclusive (as a catalogue
+    parameter's ``min`` and ``max``), ``positive`` asks for > 0 (a time constant, a spread one divides by);
+    ``Setting(0.99, positive=True, maximum=1)`` is a forgetting factor in (0, 1]. Whatever the bounds, a value
+    must be finite: a database holds finite numbers only, so a setting that means "never" takes a finite value
+    or a flag of its own, not inf. FES refuses a value out of bounds wherever it comes from (a design record,
+    ``--set``), naming the source (:meth:`check`).
     """
 
     default: float | Sequence[float] | None
     unit: str = "1"
     description: str = ""
     shape: tuple[int, ...] | None = None
+    _: KW_ONLY
+    minimum: float | None = None
+    maximum: float | None = None
+    positive: bool = False
 
     def __post_init__(self):
         if self.shape is None:
@@ -138,6 +149,50 @@ class Setting:
     @property
     def dimension(self) -> str:
         return UNITS[self.unit].dimension
+
+    @property
+    def bounds(self) -> str:
+        """The bounds in the setting's unit: ``">= 0 s"``, ``"> 0 s"``, ``"in (0, 1]"``; "" where there are none."""
+        unit = "" if self.unit == "1" else f" {self.unit}"
+        if self.minimum is not None and not (self.positive and self.minimum <= 0):
+            low, bracket, relation = self.minimum, "[", ">="
+        elif self.positive:
+            low, bracket, relation = 0.0, "(", ">"
+        else:
+            return "" if self.maximum is None else f"<= {self.maximum:g}{unit}"
+        if self.maximum is None:
+            return f"{relation} {low:g}{unit}"
+        return f"in {bracket}{low:g}, {self.maximum:g}]{unit}"
+
+    def admits(self, value) -> np.ndarray:
+        """Per element of ``value`` (SI, any shape), whether it is finite and within the bounds."""
+        v = np.asarray(value, dtype=float)
+        to_si = UNITS[self.unit].to_si  # the bounds convert as a value written in the setting's unit does
+        ok = np.isfinite(v)
+        if self.minimum is not None:
+            ok &= v >= to_si(self.minimum)
+        if self.positive:
+            ok &= v > to_si(0.0)
+        if self.maximum is not None:
+            ok &= v <= to_si(self.maximum)
+        return ok
+
+    def check(self, value, unit: str | None = None) -> str | None:
+        """Why ``value`` (SI; the setting's shape, or one per run before it) is not this setting's, for its first
+        element that is not: ``"must be >= 0 s, got -1 s"`` (the value in ``unit``, default the setting's; the
+        bounds in the setting's); None where every element is."""
+        v = np.asarray(value, dtype=float)
+        ok = self.admits(v)
+        if ok.all():
+            return None
+        at = np.unravel_index(int(np.argmin(ok.reshape(-1))), v.shape)
+        x = float(v[at])
+        shown = unit or self.unit
+        got = f"{float(UNITS[shown].from_si(x)):g}" + ("" if shown == "1" else f" {shown}")
+        need = self.bounds if math.isfinite(x) else f"a finite number {self.bounds}".rstrip()
+        element = at[v.ndim - len(self.shape):] if len(self.shape) <= v.ndim else ()
+        where = f" (element {element[0] if len(element) == 1 else list(element)})" if element else ""
+        return f"must be {need}, got {got if math.isfinite(x) else x}{where}"
 
 
 @dataclass
@@ -247,7 +302,9 @@ class Design:
             "residual_units": list(self.residual_units), "alarms": [AlarmClass.parse(a).name for a in self.alarms],
             "estimates": list(self.estimates),
             "settings": {k: {"default": None if s.default is None else np.asarray(s.default).tolist(),
-                             "unit": s.unit, "description": s.description, "shape": list(s.shape)}
+                             "unit": s.unit, "description": s.description, "shape": list(s.shape),
+                             "minimum": _bound(s.minimum), "maximum": _bound(s.maximum),
+                             "positive": bool(s.positive)}
                          for k, s in self.settings.items()},
             "closed_loop": bool(self.closed_loop), "direct_feedthrough": bool(self.direct_feedthrough),
             "n_states": int(self.n_states), "evaluation": str(self.evaluation or ""),
@@ -377,11 +434,99 @@ def declaration_problems(design: Design) -> list[str]:
             elif s.default is not None and not all(map(_is_number, np.ravel(np.asarray(s.default, dtype=object)))):
                 out.append(f"{who}: setting {k!r} has default {s.default!r}; expected a number or numbers in "
                            f"{s.unit}")
+            else:
+                out.extend(f"{who}: setting {k!r}: {p}" for p in _bounds_problems(s))
     if not isinstance(design.n_states, (int, np.integer)) or design.n_states < 0:
         out.append(f"{who}: n_states must be a non-negative integer")
     if design.evaluation not in EVALUATIONS:
         out.append(f"{who}: evaluation must be one of {', '.join(repr(e) for e in EVALUATIONS)}, got "
                    f"{design.evaluation!r}")
+    return out
+
+
+def _bounds_problems(s: Setting) -> list[str]:
+    """What is wrong with a setting's declared bounds: not numbers, an empty range, a default outside them."""
+    for name in ("minimum", "maximum"):
+        v = getattr(s, name)
+        if v is not None and not (_is_number(v) and math.isfinite(v)):
+            return [f"{name} must be a finite number in {s.unit} or None, got {v!r}"]
+    if not isinstance(s.positive, (bool, np.bool_)):
+        return [f"positive must be True or False, got {s.positive!r}"]
+    if s.minimum is not None and s.maximum is not None and not s.minimum < s.maximum:
+        return [f"minimum ({s.minimum:g}) must be less than maximum ({s.maximum:g})"]
+    if s.positive and s.maximum is not None and not s.maximum > 0:
+        return [f"positive, yet its maximum is {s.maximum:g}"]
+    problem = None if s.default is None else s.check(s.si)
+    return [] if problem is None else [f"its default {problem}"]
+
+
+def record_setting_problems(record, design: Design, skip=()) -> list[Problem]:
+    """The settings a design record gives (a :class:`fes.db.model.Record`) that its design's bounds refuse, at
+    their lines of the database: a nominal value out of bounds, or an uncertainty that can draw one. ``skip``:
+    settings given elsewhere (``--set``). Values drawn by a joint uncertainty or derived by an expression are
+    checked per run when the block is built."""
+    out = []
+    for name, p in record.parameters.items():
+        spec = design.settings.get(name)
+        if name in skip or p.is_text or not isinstance(spec, Setting):
+            continue
+        shown = p.unit if p.unit in UNITS and UNITS[p.unit].dimension == spec.dimension else None
+        problem = spec.check(p.value, shown)
+        where = p.location
+        if problem is None and p.uncertainty is not None:
+            problem, where = _draws_problem(spec, p.uncertainty, shown), p.uncertainty.location
+        if problem:
+            out.append(Problem(where, f"design record {record.id!r}: setting {name!r} of design {design.name!r} "
+                               f"{problem}", "bounds"))
+    return out
+
+
+def _draws_problem(spec: Setting, unc, unit: str | None) -> str | None:
+    """Why the draws of an uncertainty can fall outside a setting's bounds (as the loader checks a catalogue
+    parameter's min and max), or None."""
+    from ..db import distributions
+
+    lo, hi = distributions.support(unc.distribution, unc.args)
+
+    def outside(x, bounded: bool) -> bool:  # an infinite end (a normal's tail) where the setting is bounded
+        return spec.check(x) is not None if math.isfinite(x) else bounded
+
+    lowest = np.nextafter(0.0, 1.0) if unc.distribution == "lognormal" else lo  # (a lognormal draws > 0)
+    if not (outside(lowest, spec.minimum is not None or spec.positive) or outside(hi, spec.maximum is not None)):
+        return None
+    shown = unit or spec.unit
+
+    def fmt(x):
+        return f"{float(UNITS[shown].from_si(x)):g}" if math.isfinite(x) else ("-inf" if x < 0 else "inf")
+
+    hint = "" if math.isfinite(lo) and math.isfinite(hi) else " (use truncnormal for a bounded setting)"
+    return (f"must be {spec.bounds}, but its {unc.distribution} uncertainty draws from "
+            f"[{fmt(lo)}, {fmt(hi)}]{'' if shown == '1' else ' ' + shown}{hint}")
+
+
+def setting_problems(db) -> list[Problem]:
+    """What ``fes validate`` finds wrong with the settings of the database's design records: those out of their
+    designs' bounds (:func:`record_setting_problems`). A design that cannot be made is the assembly's to report
+    (and, for a state-space design's filter file, :func:`fes.fdd.statespace.record_problems`)."""
+    from types import SimpleNamespace
+
+    from ..graph.block import Params, block_class
+
+    out = []
+    for rec in db.records.values():
+        cls = block_class(rec.type)
+        if cls is None or not issubclass(cls, DesignBlock) or set(rec.parameters) <= set(cls.FIXED_PARAMETERS):
+            continue
+        params = Params({name: p.value for name, p in rec.parameters.items()})
+        try:
+            design = cls.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+        except FesError:
+            continue
+        try:
+            if not declaration_problems(design):
+                out.extend(record_setting_problems(rec, design))
+        finally:
+            design.close()
     return out
 
 
@@ -626,6 +771,13 @@ class DesignBlock(Block):
                     raise AssemblyError.single(
                         f"design record {self.name!r}: setting {k!r} has shape {v.shape[1:]}, design "
                         f"{design.name!r} expects {spec.shape or 'a scalar'}")
+                problem = spec.check(v)
+                if problem:  # (values drawn per run: the first run out of bounds)
+                    row = int(np.argmin(spec.admits(v).reshape(len(v), -1).all(axis=1)))
+                    same = np.array_equal(v, np.broadcast_to(v[:1], v.shape), equal_nan=True)
+                    run = "" if same else f" in run {self._run_index(row)}"
+                    raise AssemblyError.single(f"design record {self.name!r}: setting {k!r} of design "
+                                               f"{design.name!r} {problem}{run}")
             elif spec.required:
                 raise AssemblyError.single(f"design record {self.name!r} must give setting {k!r} "
                                            f"({spec.description or 'no default'}; unit {spec.unit})")
@@ -844,6 +996,10 @@ def _fdd_kernels():
     from ..kernels import fdd
 
     return fdd
+
+
+def _bound(v) -> float | None:
+    return None if v is None else _number(v)
 
 
 def _number(v) -> float:

@@ -105,7 +105,9 @@ def _show(args) -> int:
         print(f"  {key}: {', '.join(values) or '(none)'}")
     for k, s in info["settings"].items():
         default = "required" if s["default"] is None else f"default {s['default']} {s['unit']}"
-        print(f"  setting {k}: {default}" + (f" - {s['description']}" if s["description"] else ""))
+        bounds = d.settings[k].bounds
+        print(f"  setting {k}: {default}" + (f", {bounds}" if bounds else "")
+              + (f" - {s['description']}" if s["description"] else ""))
     return 0
 
 
@@ -114,7 +116,7 @@ def _show(args) -> int:
 
 def _check(args) -> int:
     from ..graph.assemble import MAX_SEED
-    from .conformance import alarm_vocabulary, base_steps, check_design, traces_from_simulation
+    from .conformance import alarm_vocabulary, base_steps, check_design, parse_set, traces_from_simulation
 
     if args.runs < 1:
         raise UsageError("--runs must be at least 1")
@@ -137,6 +139,7 @@ def _check(args) -> int:
         numeric = set() if record is None else {n for n, ps in db.types[record.type].parameters.items()
                                                   if ps.kind != "text"}  # (not a record's authors, file, ...)
         _check_set(args.set, probe, numeric)
+        _check_record(record, probe, parse_set(args.set)[0])
         if declaration_problems(probe) or subject.bus.refusals(probe.name, subject.record_id, probe.inputs):
             pass  # nothing to simulate: the suite reports why
         elif args.replay:
@@ -153,16 +156,19 @@ def _check(args) -> int:
 
 def _check_set(items, design, record_parameters=frozenset()) -> None:
     """The ``--set`` settings against the design's declared ones (and, for a design record, its type's other
-    parameters, such as a state-space design's ``sample_time``): a name neither declares, or a value of another
-    dimension than the setting's, is the command line's mistake (exit 2), not the design's. A setting the design
-    declares wrongly is left to the suite, which reports it."""
+    parameters, such as a state-space design's ``sample_time``): a name neither declares, a value that is not
+    finite, of another dimension than the setting's or out of its bounds, is the command line's mistake (exit
+    2), not the design's. A setting the design declares wrongly is left to the suite, which reports it."""
     from ..db.catalogue import suggest
     from ..db.units import UNITS
-    from .api import Setting
+    from .api import Setting, declaration_problems
     from .conformance import parse_set
 
     declared = getattr(design, "settings", {}) or {}
-    for name, dim in parse_set(items)[1].items():
+    values, dims = parse_set(items)
+    given = {item.partition("=")[0].strip(): item.strip() for item in items}
+    readable = not declaration_problems(design)  # (wrong declarations, bounds among them, are the suite's)
+    for name, dim in dims.items():
         if name not in declared and name not in record_parameters:
             known = sorted({*declared, *record_parameters})
             raise UsageError(f"--set {name}: design {design.name!r} has no setting {name!r}"
@@ -170,9 +176,24 @@ def _check_set(items, design, record_parameters=frozenset()) -> None:
         spec = declared.get(name)
         if not isinstance(spec, Setting) or spec.unit not in UNITS:
             continue
-        if dim != spec.dimension:
+        if dim != spec.dimension and np.isfinite(values[name]).all():  # (a NaN has no dimension to compare)
             raise UsageError(f"--set {name}: design {design.name!r} declares it in {spec.unit} ({spec.dimension}); "
                              f"the value given is {dim}")
+        problem = spec.check(values[name]) if readable else None
+        if problem:
+            raise UsageError(f"--set {given[name]}: setting {name!r} of design {design.name!r} {problem}")
+
+
+def _check_record(record, design, overridden) -> None:
+    """A design record's settings against its design's bounds, as ``fes validate`` checks them (exit 2, at the
+    lines of the database), those ``--set`` overrides aside."""
+    from ..errors import DatabaseError
+    from .api import declaration_problems, record_setting_problems
+
+    if record is not None and not declaration_problems(design):
+        problems = record_setting_problems(record, design, skip=overridden)
+        if problems:
+            raise DatabaseError(problems)
 
 
 def _database(paths):

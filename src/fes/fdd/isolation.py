@@ -173,7 +173,9 @@ class IsolatedDesign(Design):
         self.residual_units = tuple(info.get("residual_units", ()))
         self.alarms = tuple(info.get("alarms", ()))
         self.estimates = tuple(info.get("estimates", ()))
-        self.settings = {k: Setting(v["default"], v["unit"], v.get("description", ""), tuple(v.get("shape", ())))
+        self.settings = {k: Setting(v["default"], v["unit"], v.get("description", ""), tuple(v.get("shape", ())),
+                                    minimum=v.get("minimum"), maximum=v.get("maximum"),
+                                    positive=v.get("positive", False))
                          for k, v in info.get("settings", {}).items()}
         self.closed_loop = bool(info.get("closed_loop", False))
         self.direct_feedthrough = bool(info.get("direct_feedthrough", True))

@@ -24,9 +24,9 @@ class TrackingMonitor(Design):
     alarms = ("jam.act",)
     n_states = 1
     settings = {
-        "threshold": Setting(0.05, "1", "residual threshold"),
-        "confirmation_time": Setting(0.1, "s"),
-        "time_constant": Setting(0.15, "s", "lag of the command model"),
+        "threshold": Setting(0.05, "1", "residual threshold", minimum=0),
+        "confirmation_time": Setting(0.1, "s", minimum=0),
+        "time_constant": Setting(0.15, "s", "lag of the command model", positive=True),
     }
 
     def reset(self, n_runs, settings, ctx):
