@@ -119,5 +119,11 @@ def test_an_isolated_design_keeps_its_evaluation():
     isolated = design_from_spec("kalman_cusum", isolate=True)
     try:
         assert isolated.evaluation == "cusum" == design_from_spec("kalman_cusum").evaluation
+        # and the settings' bounds, which the block checks the record's values against
+        def bounds(d):
+            return {k: (s.minimum, s.maximum, s.positive) for k, s in d.settings.items()}
+
+        assert bounds(isolated) == bounds(design_from_spec("kalman_cusum"))
+        assert isolated.settings["noise_floor"].bounds == "> 0 deg"
     finally:
         isolated.close()

@@ -158,6 +158,22 @@ def test_cli_designs_show(capsys):
     assert main(["designs", "show", "no_such_design"]) == 2
 
 
+def test_every_shipped_design_bounds_its_settings_and_its_defaults_keep_them():
+    """The registry's designs (the reference designs, the MRFDI): declarations FES reads, defaults within the
+    bounds, and a bound on every setting but those any real number may take (a model's matrices, the stops)."""
+    from fes.fdd.api import declaration_problems
+
+    unbounded = {"A", "B", "position_min", "position_max"}
+    for entry in available_designs():
+        if entry.origin != "built-in":
+            continue
+        design = load_design_class(entry.name)()
+        assert declaration_problems(design) == [], entry.name
+        for name, s in design.settings.items():
+            assert s.check(s.si) is None, (entry.name, name)
+            assert bool(s.bounds) == (name not in unbounded), (entry.name, name, s.bounds)
+
+
 def test_cli_designs_show_refuses_declarations_it_cannot_read(tmp_path, capsys):
     """Shown as check-design and a campaign refuse them, not as a TypeError from listing them."""
     from fes.cli import main

@@ -153,18 +153,25 @@ class Mrfdi(Design):
     settings = {
         "A": Setting(REFERENCE_A.tolist(), "1", "baseline state matrix [u w q theta], SI"),
         "B": Setting(REFERENCE_B.tolist(), "1", "baseline control matrix [elevator throttle], SI"),
-        "airspeed": Setting(REFERENCE_AIRSPEED, "m/s", "trim true airspeed U0 (u = V - U0, w = U0 alpha)"),
-        "servo_time_constant": Setting(0.1, "s", "reference model of the elevator servo"),
-        "engine_time_constant": Setting(3.5, "s", "reference model of the engine lag"),
-        "filter_frequency": Setting(1.0, "rad/s", "natural frequency of the state-variable filter"),
-        "filter_damping": Setting(0.7, "1", "damping ratio of the state-variable filter"),
-        "memory": Setting(60.0, "s", "memory of the sequential least squares (forgetting 1 - Ts / memory)"),
-        "prior_covariance": Setting(1e4, "1", "prior covariance of the estimates about the baseline"),
-        "actuator_window": Setting(2.0, "s", "time constant of the actuator-feedback mean square"),
-        "actuator_threshold": Setting(0.3, "deg", "threshold on the actuator-feedback RMS"),
-        "parameter_threshold": Setting(0.25, "1", "threshold on the parameter variance (share of energy)"),
-        "decision_time": Setting(20.0, "s", "time within which the two channels are combined (Table 3)"),
-        "warmup": Setting(100.0, "s", "no decision before this time"),
+        "airspeed": Setting(REFERENCE_AIRSPEED, "m/s", "trim true airspeed U0 (u = V - U0, w = U0 alpha)",
+                            positive=True),
+        "servo_time_constant": Setting(0.1, "s", "reference model of the elevator servo", positive=True),
+        "engine_time_constant": Setting(3.5, "s", "reference model of the engine lag", positive=True),
+        # a stable filter: an undamped one rings for ever at its frequency
+        "filter_frequency": Setting(1.0, "rad/s", "natural frequency of the state-variable filter", positive=True),
+        "filter_damping": Setting(0.7, "1", "damping ratio of the state-variable filter", positive=True),
+        # (the forgetting 1 - Ts / memory is in (0, 1] for a memory over one sample, 0.02 s; the least squares
+        # refuses a shorter one at reset)
+        "memory": Setting(60.0, "s", "memory of the sequential least squares (forgetting 1 - Ts / memory)",
+                          positive=True),
+        "prior_covariance": Setting(1e4, "1", "prior covariance of the estimates about the baseline", positive=True),
+        "actuator_window": Setting(2.0, "s", "time constant of the actuator-feedback mean square", positive=True),
+        "actuator_threshold": Setting(0.3, "deg", "threshold on the actuator-feedback RMS", minimum=0),
+        "parameter_threshold": Setting(0.25, "1", "threshold on the parameter variance (share of energy)",
+                                       minimum=0),
+        "decision_time": Setting(20.0, "s", "time within which the two channels are combined (Table 3)",
+                                 minimum=0),
+        "warmup": Setting(100.0, "s", "no decision before this time", minimum=0),
     }
 
     def reset(self, n_runs, settings, ctx):

@@ -332,12 +332,15 @@ class StateSpaceDesign(Design):
         vec = (p,)
         # Every setting is declared whatever the rule, so one record type serves all three.
         self.settings = {
-            "threshold": Setting(None, "1", "alarm threshold per residual (residual's SI unit)", vec),
-            "confirmation_time": Setting(0.0, "s", "time a residual must stay over its threshold"),
-            "latch": Setting(0.0, "1", "1: an alarm stays on once raised"),
-            "gain": Setting(np.zeros(p), "1", "adaptive: threshold increase per unit of filtered |activity|"),
-            "time_constant": Setting(1.0, "s", "adaptive: low-pass time constant of |activity|"),
-            "drift": Setting(np.zeros(p), "1", "cusum: drift per residual (about half the change to detect)"),
+            "threshold": Setting(None, "1", "alarm threshold per residual (residual's SI unit)", vec, minimum=0),
+            "confirmation_time": Setting(0.0, "s", "time a residual must stay over its threshold", minimum=0),
+            "latch": Setting(0.0, "1", "1: an alarm stays on once raised", minimum=0, maximum=1),
+            "gain": Setting(np.zeros(p), "1", "adaptive: threshold increase per unit of filtered |activity|",
+                            minimum=0),
+            "time_constant": Setting(1.0, "s", "adaptive: low-pass time constant of |activity|", positive=True),
+            # a negative drift makes the sums grow without a change: an alarm in every run
+            "drift": Setting(np.zeros(p), "1", "cusum: drift per residual (about half the change to detect)",
+                             minimum=0),
         }
         self._CDAB = np.block([[filt.C, filt.D], [filt.A, filt.B]])
         self._M = None

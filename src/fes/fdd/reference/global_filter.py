@@ -59,23 +59,26 @@ def servo_settings() -> dict[str, Setting]:
         return [float(np.round(np.degrees(v), 9)) for v in values]
 
     return {
-        "time_constant": Setting(nominal("time_constant"), "s", "nominal servo time constants (rud li ri lo ro)"),
-        "rate_limit": Setting(deg(nominal("rate_limit")), "deg/s", "nominal servo rate limits"),
+        "time_constant": Setting(nominal("time_constant"), "s", "nominal servo time constants (rud li ri lo ro)",
+                                 positive=True),
+        "rate_limit": Setting(deg(nominal("rate_limit")), "deg/s", "nominal servo rate limits", positive=True),
         "position_min": Setting(deg(nominal("position_min")), "deg", "nominal lower stops"),
         "position_max": Setting(deg(nominal("position_max")), "deg", "nominal upper stops"),
-        "delay": Setting(nominal("delay"), "s", "nominal command delays"),
+        "delay": Setting(nominal("delay"), "s", "nominal command delays", minimum=0),
     }
 
 
 def activity_settings() -> dict[str, Setting]:
     """The settings of the two activity signals of the threshold (:mod:`.envelope`)."""
     return {
-        "manoeuvre_decay": Setting(2.0, "s", "decay time constant of the aileron deflection envelope"),
+        "manoeuvre_decay": Setting(2.0, "s", "decay time constant of the aileron deflection envelope",
+                                   positive=True),
         "turbulence_band": Setting([0.1, 0.03], "s", "high-pass and low-pass time constants of the lateral "
-                                   "load factor's band"),
-        "turbulence_level_time": Setting([1.0, 20.0], "s", "rise and fall time constants of its mean square"),
+                                   "load factor's band", positive=True),
+        "turbulence_level_time": Setting([1.0, 20.0], "s", "rise and fall time constants of its mean square",
+                                         positive=True),
         "turbulence_floor": Setting(0.0007, "1", "its RMS in still air with the transport-grade accelerometer "
-                                    "(0.001 g noise), subtracted (g)"),
+                                    "(0.001 g noise), subtracted (g)", minimum=0),
     }
 
 

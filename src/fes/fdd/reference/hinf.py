@@ -358,10 +358,12 @@ class HinfGlobal(GlobalFilter):
     residual_units = ("deg",)  # (the fault estimate, computed in rad)
     evaluation = "adaptive"  # the threshold setting is the still-air base; activity raises it
     settings = {
-        "threshold": Setting([0.3], "deg", "alarm threshold on |f| in still air with the commands at trim"),
-        "manoeuvre_gain": Setting([0.4], "1", "threshold increase per unit of aileron deflection envelope"),
-        "turbulence_gain": Setting([5000.0], "deg", "threshold increase per g of turbulence level"),
-        "confirmation_time": Setting(0.5, "s", "time |f| must stay over the threshold"),
+        "threshold": Setting([0.3], "deg", "alarm threshold on |f| in still air with the commands at trim",
+                             minimum=0),
+        "manoeuvre_gain": Setting([0.4], "1", "threshold increase per unit of aileron deflection envelope",
+                                  minimum=0),
+        "turbulence_gain": Setting([5000.0], "deg", "threshold increase per g of turbulence level", minimum=0),
+        "confirmation_time": Setting(0.5, "s", "time |f| must stay over the threshold", minimum=0),
         **activity_settings(),
         **servo_settings(),
     }

@@ -130,19 +130,22 @@ class KalmanCusum(GlobalFilter):
     evaluation = "cusum"  # its threshold bounds the cumulative sum of the normalised estimate, not a residual
     n_states = len(STATES) + GlobalFilter.PREFILTER_STATES
     settings = {
-        "noise_floor": Setting(0.5, "deg", "expected spread of the estimate in still air with the commands at trim"),
-        "manoeuvre_gain": Setting(0.4, "1", "its increase per unit of aileron deflection envelope"),
-        "turbulence_gain": Setting(5000.0, "deg", "its increase per g of turbulence level"),
-        "drift": Setting(0.5, "1", "CUSUM drift on the normalised estimate"),
-        "threshold": Setting(5.0, "1", "CUSUM decision threshold (normalised estimate x samples)"),
+        # the estimate is divided by the spread: its floor must be > 0
+        "noise_floor": Setting(0.5, "deg", "expected spread of the estimate in still air with the commands at trim",
+                               positive=True),
+        "manoeuvre_gain": Setting(0.4, "1", "its increase per unit of aileron deflection envelope", minimum=0),
+        "turbulence_gain": Setting(5000.0, "deg", "its increase per g of turbulence level", minimum=0),
+        "drift": Setting(0.5, "1", "CUSUM drift on the normalised estimate", minimum=0),
+        "threshold": Setting(5.0, "1", "CUSUM decision threshold (normalised estimate x samples)", minimum=0),
         "turbulence": Setting([0.84, 0.013, 0.008], "1", "turbulence standard deviations: gust_v m/s, "
-                              "gust_p gust_r rad/s (light turbulence at the design point)"),
+                              "gust_p gust_r rad/s (light turbulence at the design point)", minimum=0),
         "turbulence_time": Setting([3.8, 0.71, 0.53], "s", "turbulence correlation times (L/V, 4b/(pi V), "
-                                   "3b/(pi V))"),
-        "fault_rate": Setting(1.0, "deg", "fault random walk: its standard deviation after 1 s"),
+                                   "3b/(pi V))", positive=True),
+        "fault_rate": Setting(1.0, "deg", "fault random walk: its standard deviation after 1 s", minimum=0),
+        # no sensor is noise-free, and with every one noise-free the Riccati equation has no solution
         "sensor_noise": Setting([0.1 * _DEG, 0.05 * _DEG, 0.05 * _DEG, 0.01 * _DEG, 0.001], "1",
-                                "sensor noise, SI: beta rad, p r rad/s, phi rad, ny g"),
-        "servo_noise": Setting(0.3, "deg", "error of the servo models per surface"),
+                                "sensor noise, SI: beta rad, p r rad/s, phi rad, ny g", positive=True),
+        "servo_noise": Setting(0.3, "deg", "error of the servo models per surface", minimum=0),
         **activity_settings(),
         **servo_settings(),
     }

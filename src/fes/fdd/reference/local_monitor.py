@@ -60,15 +60,17 @@ class LocalMonitor(Design):
     alarms = tuple(f"fault.{a}" for a in ACTUATORS)
     n_states = 2 * _K  # the modelled rod and the activity envelope per servo (plus each delay line's samples)
     settings = {
-        "threshold": Setting([0.5] * _K, "deg", "alarm threshold on |rod sensor - model| with the command still"),
-        "threshold_gain": Setting([0.05] * _K, "s", "threshold increase per unit of command-rate envelope"),
-        "activity_decay": Setting(0.5, "s", "decay time constant of the command-rate envelope"),
-        "confirmation_time": Setting(0.05, "s", "time the residual must stay over the threshold"),
-        "time_constant": Setting(_nominal("time_constant"), "s", "nominal servo time constants"),
-        "rate_limit": Setting(_deg(_nominal("rate_limit")), "deg/s", "nominal servo rate limits"),
+        "threshold": Setting([0.5] * _K, "deg", "alarm threshold on |rod sensor - model| with the command still",
+                             minimum=0),
+        "threshold_gain": Setting([0.05] * _K, "s", "threshold increase per unit of command-rate envelope",
+                                  minimum=0),
+        "activity_decay": Setting(0.5, "s", "decay time constant of the command-rate envelope", positive=True),
+        "confirmation_time": Setting(0.05, "s", "time the residual must stay over the threshold", minimum=0),
+        "time_constant": Setting(_nominal("time_constant"), "s", "nominal servo time constants", positive=True),
+        "rate_limit": Setting(_deg(_nominal("rate_limit")), "deg/s", "nominal servo rate limits", positive=True),
         "position_min": Setting(_deg(_nominal("position_min")), "deg", "nominal lower stops"),
         "position_max": Setting(_deg(_nominal("position_max")), "deg", "nominal upper stops"),
-        "delay": Setting(_nominal("delay"), "s", "nominal command delays"),
+        "delay": Setting(_nominal("delay"), "s", "nominal command delays", minimum=0),
     }
 
     def reset(self, n_runs, settings, ctx):
