@@ -1,6 +1,7 @@
 """Finding designs: an installed package's entry point, module:Class, path/file.py:Class, and the errors."""
 
 import importlib
+import json
 import os
 import subprocess
 import sys
@@ -149,8 +150,28 @@ def test_cli_designs_show(capsys):
     assert main(["designs", "show", f"{DESIGNS}:TrackingMonitor"]) == 0
     out = capsys.readouterr().out
     assert "tracking_monitor 1.2 by FES tests" in out and "inputs: cmd.y, act.y" in out
-    assert "setting confirmation_time: default 0.1 s" in out
+    assert "setting confirmation_time: default 0.1 s, >= 0 s" in out
+    assert "setting time_constant: default 0.15 s, > 0 s - lag of the command model" in out
+    assert main(["designs", "show", f"{DESIGNS}:TrackingMonitor", "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)["settings"]["time_constant"]
+    assert (shown["minimum"], shown["maximum"], shown["positive"]) == (None, None, True)
     assert main(["designs", "show", "no_such_design"]) == 2
+
+
+def test_every_shipped_design_bounds_its_settings_and_its_defaults_keep_them():
+    """The registry's designs (the reference designs, the MRFDI): declarations FES reads, defaults within the
+    bounds, and a bound on every setting but those any real number may take (a model's matrices, the stops)."""
+    from fes.fdd.api import declaration_problems
+
+    unbounded = {"A", "B", "position_min", "position_max"}
+    for entry in available_designs():
+        if entry.origin != "built-in":
+            continue
+        design = load_design_class(entry.name)()
+        assert declaration_problems(design) == [], entry.name
+        for name, s in design.settings.items():
+            assert s.check(s.si) is None, (entry.name, name)
+            assert bool(s.bounds) == (name not in unbounded), (entry.name, name, s.bounds)
 
 
 def test_cli_designs_show_refuses_declarations_it_cannot_read(tmp_path, capsys):
