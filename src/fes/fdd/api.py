@@ -652,7 +652,7 @@ class DesignBlock(Block):
         try:
             self.design.reset(self.n_runs, {k: v.copy() for k, v in self.settings.items()}, ctx)
         except DESIGN_ERRORS as exc:  # noqa: BLE001 - the design is third-party code; its failure is recorded
-            self._fail_all(0.0, _exception_kind(exc), f"reset() raised {_describe(exc)}")
+            self._fail_all(0.0, _exception_kind(exc), f"reset() raised {design_raised(exc)}")
         return z
 
     def output(self, t, x, z, u):
@@ -686,7 +686,7 @@ class DesignBlock(Block):
             try:
                 raw = self.design.step(float(t), uu)
             except DESIGN_ERRORS as exc:  # noqa: BLE001 - recorded as the failure of every run of the batch
-                self._fail_all(t, _exception_kind(exc), f"step() raised {_describe(exc)}")
+                self._fail_all(t, _exception_kind(exc), f"step() raised {design_raised(exc)}")
             else:
                 self.step_seconds += _time.perf_counter() - t0
                 self.step_count += 1
@@ -863,9 +863,10 @@ def _exception_kind(exc: BaseException) -> str:
     return "exception"
 
 
-def _describe(exc: BaseException) -> str:
+def design_raised(exc: BaseException) -> str:
+    """``Type: message (file.py, line N)`` for what a design raised, in this process or in its worker."""
     from .isolation import DesignRaised
 
-    if isinstance(exc, DesignRaised):  # already "Type: message" from the worker
-        return str(exc)[:300]
+    if isinstance(exc, DesignRaised):  # already that, from the worker (bounded: the worker's text is the design's)
+        return str(exc)[:500]
     return raised(exc)

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import FesError, UsageError
+from ..errors import FesError, UsageError, raised
 from .api import API_VERSION, AlarmClass, Design, DesignContext, Setting
 
 #: the largest message accepted from a worker (bytes)
@@ -88,6 +88,8 @@ def unpack(data: bytes) -> tuple[dict, list[np.ndarray]]:
 
 #: the least time (s) a worker has to start (see :class:`IsolatedDesign`'s ``start_timeout``)
 START_TIMEOUT = 60.0
+#: the time (s) a worker has, by default, to answer each reset and step (``fes check-design --timeout``'s default)
+CALL_TIMEOUT = 60.0
 
 
 def _spec_files(spec: str, base_dir) -> tuple[Path, ...]:
@@ -134,7 +136,7 @@ class IsolatedDesign(Design):
     #: what the design in the worker does with noise is not known here
     quiet_runs = False
 
-    def __init__(self, spec: str, base_dir=None, timeout: float = 60.0, memory_limit: int | None = None,
+    def __init__(self, spec: str, base_dir=None, timeout: float = CALL_TIMEOUT, memory_limit: int | None = None,
                  start_timeout: float | None = None):
         self.spec = spec
         self.source_files = _spec_files(spec, base_dir)  # what decides the design's results (DesignBlock.sources)
@@ -208,6 +210,7 @@ class IsolatedDesign(Design):
     def _receive(self, what: str, timeout: float | None = None):
         timeout = self.timeout if timeout is None else timeout
         if not self._conn.poll(timeout):
+            self._proc.kill()  # (not asked to close: it is not listening)
             self.close()
             raise WorkerTimeout(f"no answer to {what} within {timeout:g} s; the worker was stopped")
         try:
@@ -300,6 +303,6 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copi
             else:
                 raise ValueError(f"unknown operation {op!r}")
         except (Exception, SystemExit) as exc:  # noqa: BLE001 - sent back as the design's failure
-            conn.send_bytes(pack({"error": f"{type(exc).__name__}: {exc}"}))
+            conn.send_bytes(pack({"error": raised(exc)}))  # (with the line of the design's file it raised at)
             continue
         conn.send_bytes(pack({"ok": True}, out))
