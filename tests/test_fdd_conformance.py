@@ -8,7 +8,7 @@ import pytest
 from fdd_support import CATALOGUE, DESIGNS, FIXTURE, _catalogue_files, fixture_db
 from fes.cli import main
 from fes.fdd import Bus
-from fes.fdd.conformance import FAIL, Subject, check_design, parse_set, synthetic_inputs
+from fes.fdd.conformance import FAIL, SKIP, Subject, check_design, parse_set, synthetic_inputs
 
 import designs as D
 
@@ -44,8 +44,9 @@ def test_other_good_designs_pass(cls, bus):
     (D.NoInputs, "declarations", "declares no inputs"),
     (D.ReadsHidden, "bus signals", "marks unreadable"),
     (D.ReadsMissing, "bus signals", "'nowhere.y', which is not on bus 'bus_fixture'"),
-    (D.RaisesLater, "steps and outputs", "step at t = 1 s raised ZeroDivisionError: gain table ran out"),
-    (D.Exits, "steps and outputs", "step at t = 0.12 s raised SystemExit: 0"),
+    (D.RaisesLater, "steps and outputs", "step call 51 (t = 1 s) raised ZeroDivisionError: gain table ran out "
+                                         "(designs.py, line"),
+    (D.Exits, "steps and outputs", "step call 7 (t = 0.12 s) raised SystemExit: 0"),
     (D.WrongShape, "steps and outputs", "residuals has shape (4, 2), expected (4, 1)"),
     (D.WrongDtype, "steps and outputs", "residuals has dtype complex128"),
     (D.NaNInOneRun, "finite outputs", "residuals[0] is nan in run 3 at t = 0.5 s (1 of 4 runs)"),
@@ -247,7 +248,122 @@ def test_a_sample_time_no_scenario_can_run_fails(bus):
     assert float(load()["sc_base"]["base_step"]) in steps
     odd = type("Odd", (D.TrackingMonitor,), {"sample_time": 1.5 * steps[0]})
     report = check_design(Subject("Odd", odd, bus, base_steps=steps), n_runs=2, duration=1.0)
-    assert [(c.name, c.status) for c in report.checks][-1] == ("sample time", FAIL)
+    assert [(c.name, c.status) for c in report.checks][1] == ("sample time", FAIL)
+    assert {c.status for c in report.checks[2:]} == {SKIP}  # what could not run after it, said so
     assert f"{1.5 * steps[0]:g} s is not a whole multiple" in report.render()
     even = type("Even", (D.TrackingMonitor,), {"sample_time": 2 * steps[0]})
     assert check_design(Subject("Even", even, bus, base_steps=steps), n_runs=2, duration=1.0).passed
+
+
+# -- a design that hangs or raises ----------------------------------------------------------------------------
+
+MONITOR = """import time
+
+import numpy as np
+from fes.fdd import Design
+
+
+class Monitor(Design):
+    name = "monitor"
+    sample_time = 0.02
+    inputs = ("cmd.y", "act.y")
+    residuals = ("r",)
+    alarms = ("jam.act",)
+
+    def reset(self, n_runs, settings, ctx):
+        self.calls = 0
+
+    def step(self, t, u):
+        self.calls += 1
+        {fault}
+        return u[:, :1] - u[:, 1:], np.zeros((len(u), 1), bool)
+"""
+
+
+def monitor(tmp_path, fault: str) -> str:
+    """The spec of a design file whose step does ``fault`` (a line of code); the file's line of the fault."""
+    (tmp_path / "monitor.py").write_text(MONITOR.format(fault=fault))
+    return f"{tmp_path / 'monitor.py'}:Monitor"
+
+
+FAULT_LINE = MONITOR.splitlines().index("        {fault}") + 1
+
+
+@pytest.mark.parametrize("isolate", [[], ["--isolate"]], ids=["in process", "isolated"])
+def test_cli_a_step_that_hangs_fails_after_the_timeout(isolate, tmp_path, capsys):
+    """Its second step sleeps 30 s: with --timeout 1 the check ends in seconds, failing the check it ran in with
+    the call, its time and the limit; the checks that could not run are said to be not run. In process the
+    SIGALRM handler is put back."""
+    import signal
+    import time
+
+    spec = monitor(tmp_path, "if self.calls == 2: time.sleep(30)")
+    handler = signal.getsignal(signal.SIGALRM)
+    t0 = time.monotonic()
+    code = main(["check-design", spec, *db_args(), "--runs", "2", "--duration", "1", "--timeout", "1", *isolate])
+    elapsed = time.monotonic() - t0
+    out = capsys.readouterr().out
+    assert code == 1 and elapsed < 10, (elapsed, out)
+    assert "FAIL  steps and outputs  step call 2 (t = 0.02 s) did not return within 1 s" in out, out
+    if not isolate:  # where it was stopped (an isolated design's worker is killed)
+        assert f"(stopped at monitor.py, line {FAULT_LINE})" in out, out
+    for name in ("finite outputs", "determinism", "batch invariance", "in the engine", "time per step"):
+        assert f"SKIP  {name:<17}  not run: steps and outputs failed" in out, out
+    assert out.splitlines()[-1] == "verdict: FAIL (1 of 6 checks failed: steps and outputs)"
+    assert signal.getsignal(signal.SIGALRM) == handler
+
+
+def test_cli_a_scenario_with_a_step_that_hangs_is_flown_without_it(tmp_path, capsys):
+    """In the simulated scenario too, a step past the timeout fails the design's runs, not the command."""
+    spec = monitor(tmp_path, "if self.calls == 2: time.sleep(30)")
+    code = main(["check-design", spec, *db_args(), "--scenario", "sc_fixture", "--runs", "1", "--duration", "1",
+                 "--timeout", "1"])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "FAIL  in the scenario    run 0, t = 0.02 s: step() raised CallTimeout: did not return within 1 s" in out
+
+
+@pytest.mark.parametrize("isolate", [[], ["--isolate"]], ids=["in process", "isolated"])
+def test_cli_a_step_that_raises_is_told_with_its_call_time_and_line(isolate, tmp_path, capsys):
+    spec = monitor(tmp_path, "if self.calls == 3: raise RuntimeError('table lookup out of range')")
+    code = main(["check-design", spec, *db_args(), "--runs", "2", "--duration", "1", *isolate])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert ("FAIL  steps and outputs  step call 3 (t = 0.04 s) raised RuntimeError: table lookup out of range "
+            f"(monitor.py, line {FAULT_LINE})") in out, out
+    assert "SKIP  determinism        not run: steps and outputs failed" in out
+
+
+@pytest.mark.parametrize("value, message", [
+    ("0", "--timeout must be a positive number of seconds, got 0"),
+    ("-1", "--timeout must be a positive number of seconds, got -1"),
+    ("nan", "--timeout must be a positive number of seconds, got nan"),
+    ("inf", "--timeout must be a positive number of seconds, got inf"),
+    ("soon", "argument --timeout: invalid float value: 'soon'"),
+])
+def test_cli_a_bad_timeout_is_a_usage_error(value, message, capsys):
+    try:
+        code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--timeout", value])
+    except SystemExit as exc:  # argparse's refusal of what is not a number
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and message in err, err
+
+
+def test_each_checks_line_comes_as_it_ends_and_the_running_checks_before(bus):
+    """The report's lines are echoed as they are known, the same as render() gives; a check that has started is
+    echoed (pending) before the design is called in it."""
+    echoed, seen = [], []
+
+    class Watched(D.TrackingMonitor):
+        def step(self, t, u):
+            if not seen:
+                seen.append(list(echoed))
+            return super().step(t, u)
+
+    report = check_design(Subject("Watched", Watched, bus), n_runs=2, duration=0.5,
+                          echo=lambda line, pending=False: echoed.append((line, pending)))
+    assert report.passed, report.render()
+    assert seen[0][-1] == ("  ...   steps and outputs", True)
+    assert seen[0][-2][0].startswith("  PASS  reset")
+    assert [line for line, pending in echoed if not pending] == report.render().splitlines()[:-1]

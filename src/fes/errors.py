@@ -139,8 +139,17 @@ def raised(exc: BaseException) -> str:
     head = f"{type(exc).__name__}: {text[0][:300]}" if text else type(exc).__name__
     if isinstance(exc, SyntaxError) and exc.filename:
         return f"{type(exc).__name__}: {exc.msg} ({Path(exc.filename).name}, line {exc.lineno})"
+    line = user_line(exc)
+    return f"{head} ({line})" if line else head
+
+
+def user_line(exc: BaseException) -> str:
+    """``file.py, line N``: the innermost line of ``exc``'s traceback in a user's file (as :func:`raised` names
+    it), or ""."""
+    from pathlib import Path
+
     frame = _user_frame(exc)
-    return head if frame is None else f"{head} ({Path(frame.filename).name}, line {frame.lineno})"
+    return "" if frame is None else f"{Path(frame.filename).name}, line {frame.lineno}"
 
 
 def from_user_code(exc: BaseException) -> bool:

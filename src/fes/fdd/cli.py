@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +37,7 @@ def register(sub) -> None:
         "design record of the database (fdd.design, fdd.design.*, fdd.statespace), a registered design name, "
         "module:Class or path/to/file.py:Class. Its "
         "inputs come from --scenario (simulated), --replay (a fes simulate file) or, by default, smooth "
-        "synthetic signals.")
+        "synthetic signals. Each check's line is printed as it ends (on a terminal, the running check's too).")
     p.add_argument("design", metavar="DESIGN")
     add_db_option(p)
     p.add_argument("--bus", default=None, metavar="ID", help="bus record (default: the design record's, or the "
@@ -52,6 +53,9 @@ def register(sub) -> None:
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE[UNIT]",
                    help="a setting of the design (repeatable), e.g. --set threshold=0.5deg")
     p.add_argument("--isolate", action="store_true", help="run the design in a separate process")
+    p.add_argument("--timeout", type=float, default=None, metavar="SECONDS",
+                   help="the longest a call of the design (reset, a step) may take, in process or isolated "
+                   "(default 60); one that takes longer fails its check and ends the suite")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
     add_plugin_option(p)
     p.set_defaults(func=_check)
@@ -122,6 +126,12 @@ def _check(args) -> int:
         raise UsageError(f"--seed must be a whole number from 0 to {MAX_SEED - 1}, got {args.seed}")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise UsageError(f"--duration must be a positive number of seconds, got {args.duration:g}")
+    if args.timeout is None:
+        from .isolation import CALL_TIMEOUT
+
+        args.timeout = CALL_TIMEOUT
+    elif not (math.isfinite(args.timeout) and args.timeout > 0):
+        raise UsageError(f"--timeout must be a positive number of seconds, got {args.timeout:g}")
     import_plugins(args.plugin)
     db = _database(args.db)
     subject, record = _subject(args, db)
@@ -146,9 +156,24 @@ def _check(args) -> int:
     finally:
         probe.close()
     report = check_design(subject, traces, n_runs=args.runs, duration=args.duration or 10.0, seed=args.seed,
-                          scenario_failures=failures)
-    print(json.dumps(report.as_dict(), indent=2) if args.json else report.render())
+                          scenario_failures=failures, timeout=args.timeout,
+                          echo=None if args.json else _echo(sys.stdout))
+    print(json.dumps(report.as_dict(), indent=2) if args.json else report.verdict(), flush=True)
     return 0 if report.passed else 1
+
+
+def _echo(stream):
+    """Prints the report's lines as they come; on a terminal also the check that has started, which its line
+    then overwrites (it is at least as long)."""
+    tty = stream.isatty()
+
+    def echo(line: str, pending: bool = False) -> None:
+        if not pending:
+            print(line, file=stream, flush=True)
+        elif tty:
+            print(line, end="\r", file=stream, flush=True)
+
+    return echo
 
 
 def _check_set(items, design, record_parameters=frozenset()) -> None:
@@ -245,7 +270,8 @@ def _from_scenario(args, db, subject, record, probe):
     from ..graph.assemble import assemble
     from ..graph.engine import Engine
     from .bus import check_against_graph
-    from .conformance import InputTraces
+    from .conformance import CallTimer, InputTraces, limited
+    from .isolation import IsolatedDesign
     from .registry import design_record
 
     if record is None:
@@ -267,8 +293,12 @@ def _from_scenario(args, db, subject, record, probe):
             problems = check_against_graph(subject.bus, asm.graph)
         duration = args.duration or asm.scenario.duration
         log = list(probe.inputs)
-        res = Engine(asm.graph).run(duration, log=log)
         block = asm.graph.blocks[record.id]
+        # a call past the limit fails the design's runs (the block records it), the flight goes on without it
+        design = limited(block.design, args.timeout)
+        with CallTimer(args.timeout, active=not isinstance(design, IsolatedDesign)) as timer:
+            with timer.watching(design):
+                res = Engine(asm.graph).run(duration, log=log)
         failures += block.failure_messages()
         ts = float(probe.sample_time)
         k = int(round(ts / res.base_step))

@@ -1,6 +1,7 @@
 """The conformance suite of a design (``fes check-design``): does it keep the API's promises?
 
-Checks, in order (a failed declaration, bus or settings check stops the suite: nothing else can run):
+Checks, in order (a failed declaration, bus, settings, reset or steps check stops the suite, and so does a call
+of the design past the time limit: the checks left are reported as not run):
 
 declarations
     name, version, sample time, inputs (``record.port``), residuals, alarm classes, estimates, settings;
@@ -11,7 +12,8 @@ settings
 reset
     ``reset`` accepts a batch;
 steps and outputs
-    every ``step`` returns, without raising, the declared arrays, float or bool, of shape (n_runs, n);
+    every ``step`` returns, without raising, the declared arrays, float or bool, of shape (n_runs, n) (a failure
+    names the call and its time: ``step call 3 (t = 0.04 s) raised ...``);
 finite outputs
     no NaN or Inf in residuals, alarms or estimates, and alarms 0 or 1, on the runs given (nominal runs of a
     scenario, a simulation file, or synthetic signals);
@@ -27,11 +29,18 @@ time per step
     measured per batch and per run; a design slower than real time per run fails.
 
 :func:`check_design` returns a :class:`ConformanceReport`; ``render()`` gives the readable verdict.
+
+Each call of the design (``reset``, ``step``) has a time limit (``timeout``, 60 s by default): in process a
+POSIX timer (:class:`CallTimer`) interrupts it, an isolated design's worker is stopped. A call that does not return
+fails the check it ran in and ends the suite.
 """
 
 from __future__ import annotations
 
+import signal
+import threading
 import time as _time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -39,15 +48,19 @@ import numpy as np
 
 from ..db.units import UNITS
 from ..db.catalogue import suggest
-from ..errors import AssemblyError, FesError, UsageError, raised
+from ..errors import AssemblyError, FesError, UsageError, user_line
 from ..graph.block import Block, BlockContext, Params
-from .api import API_VERSION, DESIGN_ERRORS, Design, DesignBlock, DesignContext, check_outputs
+from .api import API_VERSION, DESIGN_ERRORS, Design, DesignBlock, DesignContext, check_outputs, design_raised
 from .bus import Bus
+from .isolation import CALL_TIMEOUT, IsolatedDesign, WorkerTimeout
 
 PASS, FAIL, SKIP, INFO = "pass", "fail", "skip", "info"
 
 #: relative tolerance of the batch-invariance comparison (round-off of a different BLAS path is accepted)
 BATCH_RTOL = 1e-9
+
+#: the width of the checks' names in the report, the longest one's: the columns line up as the lines come
+_NAME_WIDTH = len("steps and outputs")
 
 
 @dataclass
@@ -73,11 +86,17 @@ class InputTraces:
 
 @dataclass
 class ConformanceReport:
+    """The checks' results. ``echo(line, pending=False)``, where given, is called with each line of
+    :meth:`render` as soon as it is known, and with ``pending=True`` for a check that has started (progress)."""
+
     design: str
     version: str
     spec: str
     inputs: str = ""
     checks: list[Check] = field(default_factory=list)
+    echo: Callable[..., None] | None = field(default=None, repr=False, compare=False)
+    #: the check that has started last (:meth:`begin`): the one a call past the time limit fails
+    running: str = field(default="", repr=False, compare=False)
 
     @property
     def passed(self) -> bool:
@@ -90,25 +109,36 @@ class ConformanceReport:
     def add(self, name: str, status: str, detail: str = "") -> Check:
         c = Check(name, status, detail)
         self.checks.append(c)
+        if self.echo is not None:
+            self.echo(self._line(c))
         return c
+
+    def begin(self, name: str) -> None:
+        """Check ``name`` starts."""
+        self.running = name
+        if self.echo is not None:
+            self.echo(f"  {'...':<5} {name}", pending=True)
 
     def status_of(self, name: str) -> str | None:
         return next((c.status for c in self.checks if c.name == name), None)
 
-    def render(self) -> str:
+    def head(self) -> list[str]:
+        """The lines above the checks': the design and the inputs."""
         lines = [f"check-design: {self.design or '?'} {self.version} ({self.spec}), design API {API_VERSION}"]
-        if self.inputs:
-            lines.append(f"inputs: {self.inputs}")
-        width = max((len(c.name) for c in self.checks), default=10)
-        for c in self.checks:
-            detail = c.detail.replace("\n", "\n" + " " * (width + 10))
-            lines.append(f"  {c.status.upper():<5} {c.name:<{width}}  {detail}")
+        return lines + ([f"inputs: {self.inputs}"] if self.inputs else [])
+
+    def _line(self, c: Check) -> str:
+        detail = c.detail.replace("\n", "\n" + " " * (_NAME_WIDTH + 10))
+        return f"  {c.status.upper():<5} {c.name:<{_NAME_WIDTH}}  {detail}"
+
+    def verdict(self) -> str:
         n = sum(c.status in (PASS, FAIL) for c in self.checks)
         if self.passed:
-            lines.append(f"verdict: PASS ({n} checks passed)")
-        else:
-            lines.append(f"verdict: FAIL ({len(self.failed)} of {n} checks failed: {', '.join(self.failed)})")
-        return "\n".join(lines)
+            return f"verdict: PASS ({n} checks passed)"
+        return f"verdict: FAIL ({len(self.failed)} of {n} checks failed: {', '.join(self.failed)})"
+
+    def render(self) -> str:
+        return "\n".join([*self.head(), *map(self._line, self.checks), self.verdict()])
 
     def as_dict(self) -> dict:
         return {"design": self.design, "version": self.version, "spec": self.spec, "inputs": self.inputs,
@@ -133,7 +163,11 @@ def synthetic_inputs(design: Design, n_runs: int = 8, duration: float = 10.0, se
     a = rng.uniform(-1, 1, (n_runs, m, 3)) / 3
     v = 1.0 + 0.5 * np.einsum("rmk,rmtk->rtm", a, np.sin(2 * np.pi * f[:, :, None, :] * t[None, None, :, None]
                                                           + ph[:, :, None, :]))
-    return InputTraces(t, v, f"synthetic, {n_runs} runs x {duration:g} s", np.arange(n_runs))
+    return InputTraces(t, v, _synthetic_source(n_runs, duration), np.arange(n_runs))
+
+
+def _synthetic_source(n_runs: int, duration: float) -> str:
+    return f"synthetic, {n_runs} runs x {duration:g} s"
 
 
 def traces_from_simulation(path, design: Design, n_runs: int | None = None) -> InputTraces:
@@ -220,21 +254,165 @@ def alarm_vocabulary(db) -> tuple[frozenset[str], frozenset[str]]:
     return frozenset(words), frozenset(db.records) if targetable else None
 
 
-def check_design(subject: Subject, traces: InputTraces | None = None, *, n_runs: int = 8, duration: float = 10.0,
-                 seed: int = 0, scenario_failures: list[str] | None = None) -> ConformanceReport:
-    """Run the suite on ``subject`` with ``traces`` (default: :func:`synthetic_inputs`)."""
-    report = ConformanceReport("", "", subject.spec)
+class CallTimeout(Exception):
+    """A call of the design did not return within its time limit (raised in it by :class:`CallTimer`)."""
+
+
+class CallTimer:
+    """A time limit (s) on each call of an in-process design, kept by a POSIX timer: its SIGALRM raises
+    :class:`CallTimeout` in the call, and again every second should the design catch it.
+
+    It interrupts Python code only (a call stuck in compiled code is stopped once it is back in Python), and only
+    on the main thread of a platform that has SIGALRM; elsewhere, or with ``active`` False (an isolated design,
+    which its worker's timeout bounds), :attr:`active` is False and calls are not bounded. Entered around the
+    calls; the SIGALRM handler and a timer that was running before are restored on exit.
+    """
+
+    #: how often (s) the timer fires again after the limit, for a design that catches the first
+    REFIRE = 1.0
+
+    def __init__(self, limit: float, active: bool = True):
+        self.limit = float(limit)
+        self.active = active and hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+
+    def __enter__(self) -> "CallTimer":
+        if self.active:
+            self._handler = signal.signal(signal.SIGALRM, self._expire)
+            self._before = signal.setitimer(signal.ITIMER_REAL, 0), _time.monotonic()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if not self.active:
+            return
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        # (None: a handler installed outside Python, which cannot be put back)
+        signal.signal(signal.SIGALRM, signal.SIG_DFL if self._handler is None else self._handler)
+        (delay, interval), since = self._before
+        if delay:  # what was left of it (it fires at once if it fell due meanwhile)
+            signal.setitimer(signal.ITIMER_REAL, max(delay - (_time.monotonic() - since), 1e-6), interval)
+
+    def _expire(self, signum, frame):
+        raise CallTimeout(f"did not return within {self.limit:g} s")
+
+    @contextmanager
+    def call(self):
+        """The body, one call of the design, within the limit."""
+        if not self.active:
+            yield
+            return
+        signal.setitimer(signal.ITIMER_REAL, self.limit, self.REFIRE)
+        try:
+            yield
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+
+    @contextmanager
+    def watching(self, design: Design):
+        """Each call of ``design``'s ``reset`` and ``step`` within the limit while in the body, whoever makes it
+        (a :class:`DesignBlock` in the engine, which fails the design's runs on the :class:`CallTimeout`)."""
+        if not self.active:
+            yield
+            return
+
+        def bounded(method):
+            def call(*args, **kwargs):
+                with self.call():
+                    return method(*args, **kwargs)
+            return call
+
+        own = {name: vars(design).get(name) for name in ("reset", "step")}  # (put back after: a design may set them)
+        for name in own:
+            setattr(design, name, bounded(getattr(design, name)))
+        try:
+            yield
+        finally:
+            for name, method in own.items():
+                if method is None:
+                    delattr(design, name)
+                else:
+                    setattr(design, name, method)
+
+
+def limited(design: Design, seconds: float) -> Design:
+    """``design``; an isolated one answers each call within ``seconds`` (its worker's timeout), an in-process one
+    is bounded by a :class:`CallTimer`."""
+    if isinstance(design, IsolatedDesign):
+        design.timeout = float(seconds)
+    return design
+
+
+def _bounded(timer: CallTimer, what: str, method, *args):
+    """``method(*args)``, the design's call ``what`` (as the messages name it), within the time limit: its result,
+    the seconds it took and "", or what it raised as the failure's message; a call past the limit raises
+    :class:`CallTimeout`, which ends the suite."""
     try:
-        design = subject.make()
+        with timer.call():
+            t0 = _time.perf_counter()
+            out = method(*args)
+            return out, _time.perf_counter() - t0, ""
+    except (CallTimeout, WorkerTimeout) as exc:
+        line = user_line(exc)  # where an in-process design was stopped (an isolated one's worker is gone)
+        raise CallTimeout(f"{what} did not return within {timer.limit:g} s"
+                          + (f" (stopped at {line})" if line else "")) from None
+    except DESIGN_ERRORS as exc:
+        return None, 0.0, f"{what} raised {design_raised(exc)}"
+
+
+def check_design(subject: Subject, traces: InputTraces | None = None, *, n_runs: int = 8, duration: float = 10.0,
+                 seed: int = 0, scenario_failures: list[str] | None = None, timeout: float = CALL_TIMEOUT,
+                 echo: Callable[..., None] | None = None) -> ConformanceReport:
+    """Run the suite on ``subject`` with ``traces`` (default: :func:`synthetic_inputs`).
+
+    ``timeout`` (s): the longest a call of the design (``reset``, a ``step``) may take; ``echo``: called with the
+    report's lines as they come (see :class:`ConformanceReport`).
+    """
+    source = traces.source if traces is not None else _synthetic_source(n_runs, duration)
+    report = ConformanceReport("", "", subject.spec, source, echo=echo)
+    try:
+        design, failure = limited(subject.make(), timeout), ""
     except UsageError:
         raise
     except FesError as exc:
-        report.add("declarations", FAIL, exc.message)
-        return report
-    try:
-        return _run(report, subject, design, traces, n_runs, duration, seed, scenario_failures)
-    finally:
-        design.close()
+        design, failure = None, exc.message
+    if design is not None:
+        report.design, report.version = str(getattr(design, "name", "")), str(getattr(design, "version", ""))
+    if echo is not None:
+        for line in report.head():
+            echo(line)
+    if design is None:
+        report.add("declarations", FAIL, failure)
+    else:
+        try:
+            with CallTimer(timeout, active=not isinstance(design, IsolatedDesign)) as timer:
+                _run(report, subject, design, traces, n_runs, duration, seed, scenario_failures, timer)
+        except CallTimeout as exc:
+            report.add(report.running, FAIL, str(exc))
+        finally:
+            design.close()
+    _not_run(report, subject, scenario_failures)
+    return report
+
+
+def _not_run(report, subject, scenario_failures) -> None:
+    """The checks of a complete suite that a stopped one did not reach, reported as not run (but the scenario's
+    verdict: it was simulated before the suite)."""
+    done = {c.name for c in report.checks}
+    why = f"not run: {report.checks[-1].name} failed"
+    for name, applies in (("alarm classes", subject.alarm_words is not None), ("bus signals", True),
+                          ("settings", True), ("reset", True), ("steps and outputs", True), ("finite outputs", True),
+                          ("determinism", True), ("batch invariance", True), ("in the engine", True),
+                          ("in the scenario", scenario_failures is not None), ("time per step", True)):
+        if not applies or name in done:
+            continue
+        if name == "in the scenario":
+            _scenario_check(report, scenario_failures)
+        else:
+            report.add(name, SKIP, why)
+
+
+def _scenario_check(report, failures: list[str]) -> None:
+    report.add("in the scenario", FAIL if any(failures) else PASS,
+               "\n".join(f for f in failures if f) or "no run failed in the simulated scenario")
 
 
 def _filter_stability(report, design) -> None:
@@ -283,29 +461,31 @@ def _block(subject: Subject, design: Design, n_runs: int, run_indices, seed: int
     return subject.block_class(params, ctx, design, bus=subject.bus, strict=True)
 
 
-def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failures) -> ConformanceReport:
+def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failures, timer: CallTimer) -> None:
     from .api import declaration_problems
 
-    report.design, report.version = str(getattr(design, "name", "")), str(getattr(design, "version", ""))
     problems = declaration_problems(design)
     if problems:
         report.add("declarations", FAIL, "\n".join(problems))
-        return report
+        return
     n_res, n_alarm, n_est = len(design.residuals), len(design.alarms), len(design.estimates)
     report.add("declarations", PASS, f"{_n(len(design.inputs), 'input')}, {_n(n_res, 'residual')}, "
                f"{_n(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
                f"{_n(n_est, 'estimate')}, sample time {design.sample_time:g} s")
+    if not timer.active and not isinstance(design, IsolatedDesign):
+        report.add("time limit", INFO, "none in process here (no SIGALRM on this platform, or not the main "
+                   "thread): a call that hangs hangs the suite; isolate the design to bound its calls")
     if subject.base_steps and not any(_whole_multiple(float(design.sample_time), h) for h in subject.base_steps):
         steps = ", ".join(f"{h:g} s" for h in subject.base_steps)
         report.add("sample time", FAIL, f"{design.sample_time:g} s is not a whole multiple of the base step of any "
                    f"scenario in the database ({steps}): the design would run in none")
-        return report
+        return
     if subject.alarm_words is not None:
         _alarm_classes(report, design, subject.alarm_words, subject.alarm_targets)
     refusals = subject.bus.refusals(design.name, subject.record_id, design.inputs)
     if refusals:
         report.add("bus signals", FAIL, "\n".join(refusals))
-        return report
+        return
     report.add("bus signals", PASS, f"{len(design.inputs)} signals on {subject.bus.where()}, all readable")
     slow = [s.name for s in subject.bus.signals if s.name in design.inputs and s.sample_rate > 0
             and s.sample_rate * design.sample_time < 1 - 1e-9]
@@ -325,13 +505,12 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         block = _block(subject, design, n, runs, seed)
     except AssemblyError as exc:
         report.add("settings", FAIL, "\n".join(p.message for p in exc.problems))
-        return report
+        return
     if wrong_dim:
         report.add("settings", FAIL, "\n".join(wrong_dim))
-        return report
+        return
     settings = block.settings
     report.add("settings", PASS, (", ".join(f"{k} = {_fmt(v)}" for k, v in settings.items()) or "(none)"))
-    report.inputs = traces.source
     _filter_stability(report, design)
 
     def ctx_for(rows) -> DesignContext:
@@ -339,46 +518,48 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
                              run_indices=np.asarray(runs)[rows], noise=False,
                              initial_inputs=traces.values[rows, 0, :])
 
-    def run(d: Design, rows, timed: list | None = None):
-        """Outputs (R, A, E) of design ``d`` on the runs ``rows``, or a failure message."""
+    def run(d: Design, rows, label: str = "", timed: list | None = None):
+        """Outputs (R, A, E) of design ``d`` on the runs ``rows``, or a failure message naming the call (a design
+        may fail only later in a flight) after ``label``; a call past the time limit raises :class:`CallTimeout`."""
         rows = np.asarray(rows)
-        d.reset(len(rows), {k: v[rows].copy() for k, v in settings.items()}, ctx_for(rows))
+        where = f"{label}: " if label else ""
+        *_, failure = _bounded(timer, f"{where}reset({len(rows)}, ...)", d.reset, len(rows),
+                               {k: v[rows].copy() for k, v in settings.items()}, ctx_for(rows))
+        if failure:
+            return failure
         T = len(traces.time)
         R = np.empty((len(rows), T, n_res))
         A = np.empty((len(rows), T, n_alarm))
         E = np.empty((len(rows), T, n_est))
         for k, t in enumerate(traces.time):
             u = np.ascontiguousarray(traces.values[rows, k, :])
-            t0 = _time.perf_counter()
-            try:
-                out = d.step(float(t), u)
-            except DESIGN_ERRORS as exc:  # (the sample it failed at: a design may fail only later in a flight)
-                return f"step at t = {t:g} s raised {raised(exc)}"
+            what = f"{where}step call {k + 1} (t = {t:g} s)"
+            out, seconds, failure = _bounded(timer, what, d.step, float(t), u)
+            if failure:
+                return failure
             if timed is not None:
-                timed.append(_time.perf_counter() - t0)
+                timed.append(seconds)
             res, alarms, est, bad, problem = check_outputs(out, len(rows), n_res, n_alarm, n_est)
             if res is None:
-                return f"step at t = {t:g} s: {problem[1]}"
+                return f"{what}: {problem[1]}"
             R[:, k], A[:, k], E[:, k] = res, alarms, est
         return R, A, E
 
     all_rows = np.arange(n)
-    try:
-        design.reset(n, {k: v.copy() for k, v in settings.items()}, ctx_for(all_rows))
-    except DESIGN_ERRORS as exc:
-        report.add("reset", FAIL, f"reset({n}, ...) raised {raised(exc)}")
-        return report
+    report.begin("reset")
+    *_, failure = _bounded(timer, f"reset({n}, ...)", design.reset, n, {k: v.copy() for k, v in settings.items()},
+                           ctx_for(all_rows))
+    if failure:
+        report.add("reset", FAIL, failure)
+        return
     report.add("reset", PASS, f"{n} runs")
 
+    report.begin("steps and outputs")
     timed: list[float] = []
-    try:
-        ref = run(design, all_rows, timed)
-    except DESIGN_ERRORS as exc:
-        report.add("steps and outputs", FAIL, f"reset() raised {raised(exc)}")
-        return report
+    ref = run(design, all_rows, timed=timed)
     if isinstance(ref, str):
         report.add("steps and outputs", FAIL, ref)
-        return report
+        return
     report.add("steps and outputs", PASS, f"residuals ({n}, {n_res}), alarms ({n}, {n_alarm})"
                + (f", estimates ({n}, {n_est})" if n_est else "") + f" at each of {len(traces.time)} samples")
     R, A, E = ref
@@ -398,19 +579,21 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
                f"no NaN or Inf, alarms 0/1; {int(A.max(axis=1).any(axis=1).sum())} of {n} runs raise an alarm")
 
     # Determinism: the same instance after reset, and a new instance.
+    report.begin("determinism")
     problems = []
     for label, make in (("after reset", lambda: design), ("a new instance", subject.make)):
-        d = None
         try:
-            d = make()
-            again = run(d, all_rows)
+            d = limited(make(), timer.limit)
         except DESIGN_ERRORS as exc:
-            again = f"raised {raised(exc)}"
+            problems.append(f"{label}: raised {design_raised(exc)}")
+            continue
+        try:
+            again = run(d, all_rows, label)
         finally:
-            if d is not None and d is not design:
+            if d is not design:
                 d.close()
         if isinstance(again, str):
-            problems.append(f"{label}: {again}")
+            problems.append(again)
             continue
         diffs = [what for what, X, Y in zip(("residuals", "alarms", "estimates"), ref, again)
                  if not np.array_equal(X, Y, equal_nan=True)]
@@ -425,14 +608,12 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     # Batch invariance: a few runs alone, and the batch reversed.
     worst, exact, problems = 0.0, True, []
     single_times: list[float] = []
+    if deterministic:
+        report.begin("batch invariance")
     for i in range(min(n, 3) if deterministic else 0):
-        try:
-            alone = run(design, [i], single_times if i == 0 else None)
-        except DESIGN_ERRORS as exc:
-            problems.append(f"run {int(runs[i])} alone: step() raised {raised(exc)}")
-            continue
+        alone = run(design, [i], f"run {int(runs[i])} alone", single_times if i == 0 else None)
         if isinstance(alone, str):
-            problems.append(f"run {int(runs[i])} alone: {alone}")
+            problems.append(alone)
             continue
         w, e, msg = _compare((R[i:i + 1], A[i:i + 1], E[i:i + 1]), alone, f"run {int(runs[i])} alone")
         worst, exact = max(worst, w), exact and e
@@ -440,12 +621,9 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
             problems.append(msg)
     if n > 1 and deterministic:
         rev = all_rows[::-1]
-        try:
-            back = run(design, rev)
-        except DESIGN_ERRORS as exc:
-            back = f"step() raised {raised(exc)}"
+        back = run(design, rev, "batch in reverse order")
         if isinstance(back, str):
-            problems.append(f"batch in reverse order: {back}")
+            problems.append(back)
         else:
             w, e, msg = _compare((R[rev], A[rev], E[rev]), back, "batch in reverse order")
             worst, exact = max(worst, w), exact and e
@@ -460,12 +638,14 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
 
     # In the engine: the block, wired from replayed bus signals, gives the direct results.
     if deterministic:
-        report.add(*_engine_check(subject, design, traces, runs, seed, ref))
+        report.begin("in the engine")
+        with timer.watching(design):
+            engine = _engine_check(subject, design, traces, runs, seed, ref)
+        report.add(*engine)
     else:
         report.add("in the engine", SKIP, "not comparable: the design is not deterministic")
     if scenario_failures is not None:
-        report.add("in the scenario", FAIL if any(scenario_failures) else PASS,
-                   "\n".join(f for f in scenario_failures if f) or "no run failed in the simulated scenario")
+        _scenario_check(report, scenario_failures)
 
     # Time per step.
     per_batch = float(np.median(timed)) if timed else float("nan")
@@ -477,7 +657,6 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
               + f"{ts / per_run:,.0f}x real time per run")
     report.add("time per step", FAIL if per_run > ts else PASS,
                detail + (": slower than real time" if per_run > ts else ""))
-    return report
 
 
 def _n(k: int, one: str, many: str | None = None) -> str:
