@@ -238,12 +238,14 @@ def test_cusum_and_adaptive_evaluation_of_a_filter(tmp_path, evaluation):
         params.update(activity="cmd.y", gain="0.2 0.2", time_constant="0.3")
     db = fixture_db(record_file(tmp_path, path, **params))
     _, graph, seen = run_scenario(db, ["f_test"], duration=3.0, observe=["f_test.residuals", "f_test.alarms",
-                                                                         "cmd.y"])
+                                                                         "f_test.thresholds", "cmd.y"])
     assert graph.blocks["f_test"].alarm_names == ["jam.act", "oscillation.act"]
     r, alarms = seen["f_test.residuals"][0, ::2], seen["f_test.alarms"][0, ::2]
+    applied = seen["f_test.thresholds"][0, ::2]
     for j, h in enumerate(thresholds):
         if evaluation == "cusum":
             expected = _cusum(r[:, j], 0.05, h)
+            assert np.isnan(applied[:, j]).all()  # (its threshold bounds the statistic, which it does not output)
         else:  # threshold + gain * (exact first-order low-pass of |cmd|, from |cmd_0|)
             cmd = np.abs(seen["cmd.y"][0, ::2])
             level = np.empty_like(cmd)
@@ -252,6 +254,7 @@ def test_cusum_and_adaptive_evaluation_of_a_filter(tmp_path, evaluation):
             for k in range(1, len(cmd)):
                 level[k] = level[k - 1] + a * (cmd[k] - level[k - 1])
             expected = np.abs(r[:, j]) > h + 0.2 * level
+            np.testing.assert_allclose(applied[:, j], h + 0.2 * level, rtol=1e-12)  # what the block outputs
         assert expected.any() and not expected.all()
         np.testing.assert_array_equal(alarms[:, j], expected)
 

@@ -117,7 +117,9 @@ def test_the_compiled_global_filters_compute_what_their_numpy_objects_do(designs
     assert np.abs(got[0] - ref[0]).max() <= 1e-12 * np.abs(ref[0]).max()  # a few ulp of the largest residual
     np.testing.assert_array_equal(got[1], ref[1])
     assert ref[1].any() and not ref[1].all()  # the comparison covers both decisions
-    assert _rel(got[2], ref[2]) < 1e-12
+    # the thresholds applied (kalman_cusum's NaN on the estimate, which its CUSUM bound does not apply to)
+    np.testing.assert_array_equal(np.isnan(got[2]), np.isnan(ref[2]))
+    assert _rel(np.nan_to_num(got[2]), np.nan_to_num(ref[2])) < 1e-12
 
 
 @pytest.mark.parametrize("name", sorted(DESIGNS))

@@ -102,12 +102,19 @@ def test_write_thresholds_replaces_values_in_place_and_rounds_them_up(tmp_path):
 
 def test_the_results_record_each_reference_design_s_evaluation(db):
     """What the report reads to draw thresholds on the residuals: kalman_cusum's threshold bounds a cumulative
-    sum (none drawn), the others' is the base that their activity raises."""
+    sum (its residual cusum), the others' is the base that their activity raises; and the thresholds applied."""
     from fes.campaign.worker import design_info
     from fes.graph.assemble import assemble
+    from fes.graph.engine import Engine
 
     asm = assemble(db, "sc_fault_free", 2, seed=0, extra_members=["local_monitor", "hinf_global", "kalman_cusum"])
     evaluation = {name: design_info(asm.graph.blocks[name])["evaluation"]
                   for name in ("local_monitor", "hinf_global", "kalman_cusum")}
     assert evaluation == {"local_monitor": "adaptive", "hinf_global": "adaptive", "kalman_cusum": "cusum"}
     assert design_info(asm.graph.blocks["kalman_cusum"])["settings"]["threshold"] > 0
+    # each outputs the threshold its rule applies, which a campaign logs: kalman_cusum's on its statistic only
+    assert all("thresholds" in asm.graph.blocks[name].outputs for name in evaluation)
+    seen = []
+    Engine(asm.graph).run(0.05, observers=[lambda k, t, view: seen.append(np.array(view["kalman_cusum.thresholds"]))])
+    h = float(db["kalman_cusum"]["threshold"])
+    assert all(np.isnan(s[:, 0]).all() and (s[:, 1] == h).all() for s in seen)

@@ -39,6 +39,11 @@
       <output name="estimates" shape="n_est" feedthrough="in*">
         <description>Fault estimates, only where the design declares some.</description>
       </output>
+      <output name="thresholds" shape="n_res" feedthrough="in*">
+        <description>Only for a design of evaluation adaptive or cusum: the threshold its rule applied to
+          each residual in this sample (its SI unit; NaN for a residual none applies to, and in a run the
+          design failed), for the report to draw.</description>
+      </output>
       <output name="failed" feedthrough="in*">
         <description>1 from the sample at which the design failed this run (raised, returned bad shapes,
           NaN), else 0; the error is recorded with the run.</description>
@@ -125,6 +130,11 @@
       </output>
       <output name="alarms" shape="n_alarm" feedthrough="in*">
         <description>One flag per alarm class, 1 raised, 0 not.</description>
+      </output>
+      <output name="thresholds" shape="n_res" feedthrough="in*">
+        <description>Only for evaluation adaptive or cusum: the threshold applied to each residual in this
+          sample, threshold + gain * lowpass(|activity|) (NaN for cusum, whose statistic is not an
+          output).</description>
       </output>
       <output name="failed" feedthrough="in*">
         <description>1 from the sample at which the design failed this run, else 0.</description>

@@ -20,6 +20,7 @@
       <input name="in*"><description>The declared bus signals, in the design's order (wired by the block).</description></input>
       <output name="residuals" shape="n_res" feedthrough="in*"><description>Act_ail_li_tracking, act_ail_lo_tracking, act_ail_ri_tracking, act_ail_ro_tracking, act_elev_tracking, act_rud_tracking.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li, fault.act_ail_lo, fault.act_ail_ri, fault.act_ail_ro, fault.act_elev, fault.act_rud.</description></output>
+      <output name="thresholds" shape="n_res" feedthrough="in*"><description>The threshold applied to each residual: threshold + threshold_gain x a (rad).</description></output>
       <output name="failed" feedthrough="in*"/>
       <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>
@@ -43,6 +44,7 @@
       <input name="in*"><description>The declared bus signals, in the design's order (wired by the block).</description></input>
       <output name="residuals" shape="n_res" feedthrough="in*"><description>F_ail_li.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li.</description></output>
+      <output name="thresholds" shape="n_res" feedthrough="in*"><description>The threshold applied to f: threshold + manoeuvre_gain x m + turbulence_gain x w (rad).</description></output>
       <output name="failed" feedthrough="in*"/>
       <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>
@@ -72,6 +74,7 @@
       <input name="in*"><description>The declared bus signals, in the design's order (wired by the block).</description></input>
       <output name="residuals" shape="n_res" feedthrough="in*"><description>F_ail_li, cusum.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Fault.act_ail_li.</description></output>
+      <output name="thresholds" shape="n_res" feedthrough="in*"><description>The threshold applied to each residual: none to f (NaN), threshold to the CUSUM statistic.</description></output>
       <output name="failed" feedthrough="in*"/>
       <role name="bus" types="bus" max="1"><description>The bus record listing the signals the design may read.</description></role>
     </type>

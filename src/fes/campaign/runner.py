@@ -41,6 +41,9 @@ from .worker import ChunkTask, design_info, is_design, sampled_ids
 
 #: packages whose versions a results file records
 PACKAGES = ("numpy", "scipy", "h5py", "control", "slycot", "lxml", "xmlschema", "dask", "distributed")
+#: the design outputs a campaign of ``log_designs`` keeps (those a design has): the report draws its residuals
+#: against the thresholds its rule applied
+DESIGN_OUTPUTS = ("residuals", "alarms", "estimates", "thresholds")
 
 
 @dataclass
@@ -257,8 +260,8 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
                 raise CampaignError.single(f"scenario {sid!r}: log pattern {missing[0]!r} matches no signal of it",
                                            sc.location)
             if spec.log_designs:
-                log.extend(n for b in found for n in (f"{b.name}.{p}" for p in ("residuals", "alarms", "estimates")
-                                                      if p in b.outputs) if n not in log)
+                log.extend(n for b in found for n in (f"{b.name}.{p}" for p in DESIGN_OUTPUTS if p in b.outputs)
+                           if n not in log)
             units = {n: blocks[n.rsplit(".", 1)[0]].outputs[n.rsplit(".", 1)[1]].unit for n in log}
             if sp is None:
                 duration = spec.duration if spec.duration is not None else sc.duration

@@ -104,7 +104,8 @@ class CampaignSpec:
     decimation:
         Keep every n-th base step of the traces; ``None``: the scenario's decimation.
     log_designs:
-        Also keep every design's ``residuals``, ``alarms`` and ``estimates`` as traces.
+        Also keep every design's ``residuals``, ``alarms``, ``estimates`` and ``thresholds`` (the threshold its
+        rule applied, where it outputs one) as traces.
     masking_time:
         Time (s) after the start during which alarms do not count (trim transients); recorded for the
         figures of merit, which apply it.

@@ -72,6 +72,9 @@ _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 #: the residual evaluation rules a design may declare (:attr:`Design.evaluation`; "" declares none)
 RULES = ("threshold", "adaptive", "cusum")
 EVALUATIONS = ("", *RULES)
+#: the rules whose applied threshold a design block outputs (port ``thresholds``): one that moves in flight, one
+#: that bounds a statistic among the residuals (a fixed threshold is the design's ``threshold`` setting)
+APPLIED_THRESHOLD_RULES = ("adaptive", "cusum")
 
 
 @dataclass(frozen=True)
@@ -218,10 +221,17 @@ class Design:
     #: filter states per run, for the cost figure of merit
     n_states: int = 0
     #: how the alarms come from the residuals, for the report's residual plots: ``"threshold"`` (each residual
-    #: against plus and minus its ``threshold`` setting), ``"adaptive"`` (that threshold is the base of an
-    #: adaptive one), ``"cusum"`` (the threshold applies to a cumulative sum: not drawn), or ``""`` (not said:
-    #: a ``threshold`` setting is drawn as for ``"threshold"``)
+    #: against plus and minus its ``threshold`` setting), ``"adaptive"`` (a threshold that moves, its base the
+    #: ``threshold`` setting), ``"cusum"`` (the threshold bounds a cumulative sum), or ``""`` (not said: a
+    #: ``threshold`` setting is drawn as for ``"threshold"``). For ``"adaptive"`` and ``"cusum"`` the block
+    #: outputs :attr:`threshold` as its port ``thresholds``, which a campaign logs with the residuals
     evaluation: str = ""
+    #: the threshold each residual was held against in the last ``step``, in the residuals' SI units:
+    #: ``(n_runs, n_residuals)`` or what broadcasts to it, NaN for a residual no threshold applies to (the
+    #: estimate a CUSUM accumulates, beside the statistic), None where the design does not say. Set by a
+    #: design of ``evaluation`` ``"adaptive"`` (the moving threshold) or ``"cusum"`` (its bound, on the
+    #: statistic's column), so that the report draws the threshold the rule applied
+    threshold: np.ndarray | None = None
 
     def reset(self, n_runs: int, settings: Mapping[str, np.ndarray], ctx: DesignContext) -> None:
         """Start ``n_runs`` runs. ``settings``: name -> per-run SI array ``(n_runs, *shape)``."""
@@ -504,6 +514,9 @@ class DesignBlock(Block):
     ``in1 .. in<n>``
         the declared bus signals, wired by the block itself (:meth:`wiring`) from ``record.port``;
     ``residuals`` (n_res,), ``alarms`` (n_alarm,), 0.0/1.0, and ``estimates`` (n_est,) if the design has any;
+    ``thresholds`` (n_res,)
+        for a design of evaluation ``adaptive`` or ``cusum``: the threshold its rule applied to each residual
+        (:attr:`Design.threshold`, SI), NaN where it gives none;
     ``failed``
         1.0 from the sample at which the design failed that run, else 0.0; residuals and estimates are then NaN
         and alarms 0.
@@ -571,6 +584,10 @@ class DesignBlock(Block):
         self.add_output("alarms", (len(self.alarm_names),), feedthrough=ft)
         if self.estimate_names:
             self.add_output("estimates", (len(self.estimate_names),), feedthrough=ft)
+        #: whether the block outputs the threshold the design applied (a fixed one is its setting)
+        self.applies_thresholds = design.evaluation in APPLIED_THRESHOLD_RULES
+        if self.applies_thresholds:
+            self.add_output("thresholds", (len(self.residual_names),), feedthrough=ft)
         self.add_output("failed", (), feedthrough=ft)
         self._reset_bookkeeping()
         #: the compiled gathering of the inputs and checks of the outputs, where the kernels are in use
@@ -643,7 +660,8 @@ class DesignBlock(Block):
         self._reset_bookkeeping()
         n_out = len(self.residual_names), len(self.alarm_names), len(self.estimate_names)
         z = {"residuals": np.zeros((self.n_runs, n_out[0])), "alarms": np.zeros((self.n_runs, n_out[1])),
-             "estimates": np.zeros((self.n_runs, n_out[2])), "failed": np.zeros(self.n_runs)}
+             "estimates": np.zeros((self.n_runs, n_out[2])), "thresholds": np.full((self.n_runs, n_out[0]), np.nan),
+             "failed": np.zeros(self.n_runs)}
         ctx = DesignContext(
             name=self.name, n_runs=self.n_runs, sample_time=self.sample_time, seed=self.ctx.seed,
             run_indices=np.asarray(self.ctx.run_indices, dtype=np.int64), noise=self.ctx.noise,
@@ -673,7 +691,7 @@ class DesignBlock(Block):
     def _step(self, t: float, u) -> dict[str, np.ndarray]:
         n = self.n_runs
         n_res, n_alarm, n_est = len(self.residual_names), len(self.alarm_names), len(self.estimate_names)
-        res = alarms = est = None
+        res = alarms = est = thr = None
         if not self._dead:
             uu = np.empty((n, len(self._in_ports)))
             columns = self._columns(u)
@@ -696,17 +714,34 @@ class DesignBlock(Block):
                     self._fail_all(t, *problem)
                 elif problem is not None:  # some rows are bad (check_outputs names the first problem)
                     self._fail_rows(t, bad, *problem)
+                if res is not None and self.applies_thresholds:
+                    thr = self._applied_threshold(n, n_res)
         if res is None:
             res, alarms, est = np.zeros((n, n_res)), np.zeros((n, n_alarm)), np.zeros((n, n_est))
+        if thr is None and self.applies_thresholds:
+            thr = np.full((n, n_res), np.nan)
         if self._any_failed:
             f = self.failed_mask
             res[f] = np.nan
             est[f] = np.nan
             alarms[f] = 0.0
+            if thr is not None:
+                thr[f] = np.nan
         out = {"residuals": res, "alarms": alarms, "failed": self._failed}
         if self.estimate_names:
             out["estimates"] = est
+        if thr is not None:
+            out["thresholds"] = thr
         return out
+
+    def _applied_threshold(self, n: int, n_res: int) -> np.ndarray:
+        """The design's :attr:`Design.threshold` after its step as float64 (n, n_res); NaN where it gives none.
+        Not checked as the outputs are: the alarms do not depend on it, so it fails no run."""
+        value = getattr(self.design, "threshold", None)  # (None: NaN)
+        try:
+            return np.array(np.broadcast_to(np.asarray(value, dtype=float), (n, n_res)))
+        except (TypeError, ValueError):
+            return np.full((n, n_res), np.nan)
 
     def sources(self) -> list[Path]:
         """The files whose contents decide what this design computes, besides its record: the modules of its
@@ -734,6 +769,8 @@ class DesignBlock(Block):
         out = {"residuals": z["residuals"], "alarms": z["alarms"], "failed": z["failed"]}
         if self.estimate_names:
             out["estimates"] = z["estimates"]
+        if self.applies_thresholds:
+            out["thresholds"] = z["thresholds"]
         return out
 
     def _reset_bookkeeping(self) -> None:

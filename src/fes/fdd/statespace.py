@@ -376,6 +376,7 @@ class StateSpaceDesign(Design):
         r, self._x = ry[:, :f.n_outputs], ry[:, f.n_outputs:]
         if self.evaluation == "adaptive":
             fired = self._rule.step(r, u[:, self._activity:self._activity + 1])
+            self.threshold = self._rule.value
         else:
             fired = self._rule.step(r)
         alarms = fired.any(axis=1, keepdims=True) if len(self.alarms) == 1 else fired
