@@ -142,7 +142,8 @@ def test_every_residual_is_drawn_and_of_too_many_those_that_move_most(tmp_path):
     assert "the 2 of its 6 residuals that move most" in fig._suptitle.get_text()
 
 
-def test_cusum_threshold_is_not_drawn_on_the_residual(tmp_path):
+def test_cusum_threshold_is_not_drawn_on_the_residual_without_its_logged_bound(tmp_path):
+    """A file that does not record which residual a CUSUM's threshold bounds (written before FES logged it)."""
     t = np.arange(0, 5.01, 0.1)
     sc = scenario("s", 1, duration=5.0, traces={"cus.residuals": np.zeros((1, len(t), 1))}, time=t)
     a = assess(write_results(tmp_path / "c.h5", [sc], [design("cus", settings={"threshold": [0.5]},
@@ -150,6 +151,104 @@ def test_cusum_threshold_is_not_drawn_on_the_residual(tmp_path):
     fig = figs.residuals(a, "s", "cus")
     assert not [line for line in fig.axes[0].get_lines() if line.get_linestyle() == "--"]
     assert "CUSUM" in fig.axes[0].get_title()
+
+
+def test_a_cusum_s_threshold_is_drawn_on_its_statistic_s_panel(tmp_path):
+    """kalman_cusum's residuals: the estimate (no threshold applies to it) and the CUSUM statistic, bounded by
+    the threshold (92.49), which the design logs on the statistic's column."""
+    t = np.arange(0, 5.01, 0.1)
+    r = np.zeros((2, len(t), 2))
+    r[:, :, 1] = np.linspace(0, 120, len(t))
+    applied = np.zeros((2, len(t), 2))
+    applied[:, :, 0], applied[:, :, 1] = np.nan, 92.49
+    sc = scenario("s", 2, duration=5.0, traces={"cus.residuals": r, "cus.thresholds": applied}, time=t,
+                  nominal_first=True)
+    cus = design("cus", settings={"threshold": 92.49}, evaluation="cusum")
+    cus.update(residual_names=["f_ail_li", "cusum"], residual_units=["deg", "1"])
+    fig = figs.residuals(assess(write_results(tmp_path / "k.h5", [sc], [cus])), "s", "cus")
+    estimate, statistic = fig.axes
+
+    def thresholds(ax):
+        return [line for line in ax.get_lines() if line.get_linestyle() == "--"]
+
+    assert not thresholds(estimate)
+    [line] = thresholds(statistic)  # the statistic is not negative: the bound above it only
+    assert line.get_label() == "threshold (CUSUM)" and list(line.get_ydata()) == pytest.approx([92.49, 92.49])
+    assert "CUSUM" not in estimate.get_title()
+
+
+def _fixture_campaign(tmp_path):
+    """A small real campaign of the FDD fixture's world: an adaptive state-space monitor (threshold 0.0005 +
+    0.01 x low-pass of |cmd.y|, 0.3 s) on the tracking filter, at the base step, its traces every step."""
+    from fdd_support import DATA, fixture_db
+    from fes.campaign.executors import SerialExecutor
+    from fes.campaign.runner import run_campaign
+    from fes.campaign.spec import CampaignSpec
+
+    records = tmp_path / "adaptive.xml"
+    records.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="filters">
+    <record id="f_adaptive" type="fdd.statespace">
+      <parameter name="file" value="{DATA / 'filters' / 'tracking.npz'}"/>
+      <parameter name="sample_time" value="0.01" unit="s"/>
+      <parameter name="initial" value="zero"/>
+      <parameter name="evaluation" value="adaptive"/>
+      <parameter name="activity" value="cmd.y"/>
+      <parameter name="threshold" value="0.0005"/>
+      <parameter name="gain" value="0.01"/>
+      <parameter name="time_constant" value="0.3" unit="s"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    spec = CampaignSpec(id="adaptive", scenarios=("sc_fixture",), designs=("f_adaptive",), samples=3, seed=3,
+                        chunk_size=4, log=("cmd.y",), decimation=1, purpose="assessment")
+    out = tmp_path / "adaptive.h5"
+    run_campaign(fixture_db(records), spec, out, executor=SerialExecutor(), progress=False)
+    return out
+
+
+def test_an_adaptive_design_s_figure_draws_the_threshold_its_rule_applied(tmp_path):
+    """The figure's threshold is the one the design applied, logged with its residuals: it moves with the
+    activity, and at each alarm of the nominal run it is the rule's threshold then (0.0005 + 0.01 x the low-pass
+    of |cmd.y| from the logged command), which the residual exceeds."""
+    a = assess(_fixture_campaign(tmp_path))
+    fig = figs.residuals(a, "sc_fixture", "f_adaptive")
+    ax = fig.axes[0]
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert "threshold (base; the applied one is not recorded)" not in lines
+    applied = lines["threshold (adaptive), nominal run"]
+    assert any(c.get_label() == "threshold (adaptive), repetitions" for c in ax.collections)
+    t, thr = applied.get_xdata(), applied.get_ydata()
+    assert thr.max() > 1.5 * thr.min() > 0  # it moves with |cmd.y|
+
+    res = a.results
+    run = int(np.flatnonzero(res.runs["nominal"])[0])
+    cmd = np.abs(res.traces("sc_fixture", "cmd.y", [res.runs["row"][run]])[0].astype(float))
+    level = np.empty_like(cmd)  # the rule's low-pass, exact for a held input, from |cmd_0|
+    level[0] = cmd[0]
+    for k in range(1, len(cmd)):
+        level[k] = level[k - 1] - np.expm1(-0.01 / 0.3) * (cmd[k] - level[k - 1])
+    rule = 0.0005 + 0.01 * level
+    ev = res.events
+    raised = ev["time"][(ev["run"] == run) & (ev["edge"] == 1)]
+    assert raised.size
+    k = np.searchsorted(t, raised - 1e-9)
+    np.testing.assert_array_equal(t[k], raised)
+    np.testing.assert_allclose(thr[k], rule[k], rtol=1e-5)
+    nominal = lines["nominal run"].get_ydata()
+    assert (np.abs(nominal[k]) > thr[k]).all() and (np.abs(nominal[k - 1]) <= thr[k - 1] * (1 + 1e-6)).all()
+
+
+def test_an_adaptive_design_without_its_logged_threshold_gets_its_base_said_so(tmp_path):
+    t = np.arange(0, 5.01, 0.1)
+    sc = scenario("s", 1, duration=5.0, traces={"mon.residuals": np.zeros((1, len(t), 1))}, time=t)
+    a = assess(write_results(tmp_path / "b.h5", [sc], [design("mon", settings={"threshold": [0.5]},
+                                                              evaluation="adaptive")]))
+    [line, _] = [line for line in figs.residuals(a, "s", "mon").axes[0].get_lines() if line.get_linestyle() == "--"]
+    assert line.get_label() == "threshold (base; the applied one is not recorded)"
 
 
 

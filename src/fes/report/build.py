@@ -51,8 +51,13 @@ def _sections(a: Assessment, progress=None, built=None) -> list[dict]:
          "text": "Every scored faulty run as a dot, with the box of its quartiles, per design that addresses "
                  "the scenario's faults.", "figures": []},
         {"anchor": "residuals-section", "title": "Residuals and thresholds",
-         "text": "Residuals of every repetition (grey) against the nominal run (black), with the design's "
-                 "threshold where it records one, the masking time (shaded) and the fault onsets.", "figures": []},
+         "text": "Residuals of every repetition (grey) against the nominal run (black), with the threshold the "
+                 "design's rule applied (dashed): an adaptive threshold over time, the nominal run's and the "
+                 "repetitions' (faint), a CUSUM's bound on the panel of its statistic, a fixed threshold as "
+                 "set; where a results file does not record the applied threshold, the design's threshold "
+                 "setting, which for an adaptive rule is only its base (the legend says which). Shaded: the "
+                 "masking time and the span of the fault onsets; a vertical line: the nominal run's onset.",
+         "figures": []},
         {"anchor": "sweep-section", "title": "Detection time against the fault's parameters",
          "text": "Where the campaign varied a fault's parameters (a size on a grid, an uncertain size, a phase, a "
                  "direction): detection time per run of each design that addresses the fault; crosses along "

@@ -22,6 +22,8 @@ from ..fom.matrix import COLUMNS, MET, NA, NOT_MET
 #: colours per design, in leaderboard order (colour-blind safe, Okabe-Ito)
 PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
 STATUS_COLOUR = {MET: "#8fd19e", NOT_MET: "#f4a6a6", NA: "#e6e6e6"}
+#: the thresholds on the residual figures
+THRESHOLD_COLOUR = "#D55E00"
 
 #: parameter categories the robustness plots show first (REFERENCE: mass, CG, speed and turbulence, then the
 #: manoeuvres): (category, pattern of the parameter's name, prefix of its record's type)
@@ -104,10 +106,15 @@ def detection_times(a: Assessment, scenario: str) -> Figure | None:
 
 
 def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, max_channels: int = 8) -> Figure | None:
-    """Residuals of every repetition (grey) against the nominal run (black), with the thresholds when the
-    design records them (``threshold`` setting, not for CUSUM), the masking time (shaded) and the onsets.
-    Every residual, up to ``max_channels``; of more, those that move most against their threshold (or their
-    largest value where none is recorded), in their order, the title saying which."""
+    """Residuals of every repetition (grey) against the nominal run (black), with the thresholds the design's rule
+    applied, the masking time (shaded) and the onsets.
+
+    The thresholds are those the design logged with its residuals (``<design>.thresholds``, in a residual's unit):
+    an adaptive one over time (the nominal run's dashed, the repetitions' faint), a CUSUM's bound on its
+    statistic's panel. In a file without them (written before FES logged them, or a design that does not say),
+    its ``threshold`` setting: the rule ``threshold``'s, an adaptive rule's base (the legend says so), none for a
+    CUSUM. Every residual, up to ``max_channels``; of more, those that move most against their threshold (or
+    their largest value where none is recorded), in their order, the title saying which."""
     res = a.results
     sc = res.scenarios[scenario]
     signal = f"{design}.residuals"
@@ -125,14 +132,23 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     y = np.asarray(res.traces(scenario, signal, rows), dtype=float).reshape(len(rows), len(sc.time), -1)
     info = res.design(res.design_ids.index(design))
     names = info["residual_names"] or [f"r{i + 1}" for i in range(y.shape[2])]
+    rule = info.get("evaluation")
+    applied = None  # the thresholds the rule applied, (runs, T, residuals), where the design logged them
+    if f"{design}.thresholds" in sc.trace_names:
+        applied = np.asarray(res.traces(scenario, f"{design}.thresholds", rows), dtype=float).reshape(y.shape)
+    logged = np.zeros(y.shape[2], dtype=bool) if applied is None else np.isfinite(applied).any(axis=(0, 1))
     settings = info.get("settings") or {}
-    thr = settings.get("threshold") if info.get("evaluation") != "cusum" else None
+    thr = settings.get("threshold") if rule != "cusum" else None
     thr = None if thr is None else np.broadcast_to(np.asarray(thr, dtype=float).reshape(-1), (y.shape[2],))
     channels = np.arange(y.shape[2])
     if y.shape[2] > max_channels:
+        ref = np.broadcast_to(1.0 if thr is None else thr, y.shape)
+        if applied is not None:
+            ref = np.where(logged, applied, ref)
         with np.errstate(invalid="ignore", divide="ignore"):
-            peak = np.nanmax(np.abs(y), axis=(0, 1)) / (thr if thr is not None else 1.0)
-        channels = np.sort(np.argsort(-np.nan_to_num(peak, nan=-1.0), kind="stable")[:max_channels])
+            ratio = np.abs(y) / ref
+        peak = np.max(np.where(np.isnan(ratio), -1.0, ratio), axis=(0, 1))
+        channels = np.sort(np.argsort(-peak, kind="stable")[:max_channels])
     k = len(channels)
     # each residual in the unit its design shows it in (Design.residual_units; computed in SI), where it says
     shown = list(info.get("residual_units") or ())
@@ -140,6 +156,7 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
         scale = np.array([UNITS[u].scale for u in shown])
         y = y / scale
         thr = None if thr is None else thr / scale
+        applied = None if applied is None else applied / scale
     else:
         shown = [sc.trace_units.get(signal, "")] * y.shape[2]
     t = sc.time
@@ -155,10 +172,12 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
             ax.autoscale_view()
         if nominal.any():
             ax.plot(t, y[nominal, :, c].T, color="k", lw=1.4, label="nominal run")
-        if thr is not None and np.isfinite(thr[c]):
+        if logged[c]:
+            _applied_thresholds(ax, t, applied[:, :, c], nominal, rule)
+        elif thr is not None and np.isfinite(thr[c]):
+            label = "threshold (base; the applied one is not recorded)" if rule == "adaptive" else "threshold"
             for s in (1, -1):
-                ax.axhline(s * thr[c], color="#D55E00", ls="--", lw=1.0,
-                           label="threshold" + (" (base)" if info.get("evaluation") == "adaptive" else "") if s > 0 else None)
+                ax.axhline(s * thr[c], color=THRESHOLD_COLOUR, ls="--", lw=1.0, label=label if s > 0 else None)
         if t_mask > 0:
             ax.axvspan(0, t_mask, color="0.85", alpha=0.6, lw=0, label="masking time")
         fin = t_f[np.isfinite(t_f)]
@@ -171,16 +190,49 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
         label = names[c] if c < len(names) else f"r{c + 1}"
         ax.set_ylabel(f"{label} [{unit}]" if unit not in ("", "1", "any") else label)
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper left", fontsize=7, ncol=5, framealpha=0.8)
+    # one legend of every panel's entries (a CUSUM's threshold is on its statistic's panel only), each once
+    handles = {}
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, h)
+    if handles:  # (none: a fault-free run without threshold or masking)
+        axes[0].legend(handles.values(), handles.keys(), loc="upper left", fontsize=7, ncol=4, framealpha=0.8)
     axes[-1].set_xlabel("time [s]")
     extra = "" if len(keep) == len(here) else f", first {max_runs} of {len(here) - int(dr.nominal[here].sum())}"
     which = "" if k == y.shape[2] else f"; the {k} of its {y.shape[2]} residuals that move most"
     fig.suptitle(f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run"
                  f"{which})", fontsize=10)
-    if thr is None:
-        axes[0].set_title("no threshold recorded for this design" if info.get("evaluation") != "cusum"
-                          else "CUSUM evaluation: the threshold applies to the cumulative sum", fontsize=8)
+    if not logged.any() and thr is None:
+        axes[0].set_title("no threshold recorded for this design" if rule != "cusum"
+                          else "CUSUM evaluation: its threshold bounds a cumulative sum this file does not record",
+                          fontsize=8)
     return fig
+
+
+def _applied_thresholds(ax, t: np.ndarray, h: np.ndarray, nominal: np.ndarray, rule: str) -> None:
+    """The thresholds a rule applied on one residual's panel, ``h`` (runs, T) in the panel's unit: plus and minus
+    for an adaptive rule (it holds ``|r|`` against them), plus only for a CUSUM (its statistic is not negative);
+    one line where every run's is the same constant (a CUSUM's bound)."""
+    signs = (1,) if rule == "cusum" else (1, -1)
+    kind = "CUSUM" if rule == "cusum" else "adaptive"
+    fin = h[np.isfinite(h)]
+    if fin.min() == fin.max():
+        for s in signs:
+            ax.axhline(s * fin[0], color=THRESHOLD_COLOUR, ls="--", lw=1.0,
+                       label=f"threshold ({kind})" if s > 0 else None)
+        return
+    rep = h[~nominal]
+    if rep.size:  # as the repetitions' residuals: one collection, an image in the PDF
+        for s in signs:
+            segments = np.stack([np.broadcast_to(t, rep.shape), s * rep], axis=-1)
+            ax.add_collection(LineCollection(segments, colors=THRESHOLD_COLOUR, linewidths=0.5, alpha=0.25,
+                                             rasterized=True,
+                                             label=f"threshold ({kind}), repetitions" if s > 0 else None))
+        ax.autoscale_view()
+    if nominal.any():
+        for s in signs:
+            ax.plot(t, s * h[nominal][0], color=THRESHOLD_COLOUR, ls="--", lw=1.2,
+                    label=f"threshold ({kind}), nominal run" if s > 0 else None)
 
 
 # -- detection time against fault size, robustness ---------------------------------------------------------
