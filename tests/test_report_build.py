@@ -280,6 +280,29 @@ def test_the_pdf_holds_the_html_s_tables():
     assert any(t.startswith("Definitions") and "detection-time resolution" in t for t in text)
 
 
+def test_the_pdf_holds_each_section_s_text(report):
+    """The HTML's explanatory text, the tables' notes and each figure section's text, is in the PDF as well: in
+    the text the file holds (pypdf's extraction, compared without the line breaks of either)."""
+    from pypdf import PdfReader
+
+    files, doc = report
+    pdf = "".join("".join(page.extract_text().split()) for page in PdfReader(files.pdf).pages)
+    paragraphs = [p.text_content() for p in doc.xpath("//p[@class='small']")]
+    assert len(paragraphs) >= 9  # rule, matrix, detection, false alarms, isolation, four sections, rebuild
+    assert any("adaptive threshold over time" in p for p in paragraphs)
+    missing = [p for p in paragraphs if "".join(p.split()) not in pdf]
+    assert not missing
+
+
+def test_a_long_text_page_is_wrapped_and_continued():
+    from fes.report.build import TEXT_WIDTH, _text_pages
+
+    pages = _text_pages("Residuals and thresholds", ["word " * 2000])
+    lines = [line for p in pages for line in p.texts[1].get_text().split("\n")]
+    assert len(pages) > 1 and "(continued 2/" in pages[1].texts[0].get_text()
+    assert max(map(len, lines)) <= TEXT_WIDTH and " ".join(lines).split() == ["word"] * 2000
+
+
 def test_missed_runs_are_within_the_sweep_panel(tmp_path):
     """The small faults missed, the large ones detected: the crosses of the missed runs are inside the x range."""
     size = np.array([0.01, 0.02, 0.03, 0.04])

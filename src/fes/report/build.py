@@ -23,6 +23,9 @@ from . import tables
 from .render import Renderer, join_pdf
 
 TEMPLATES = Path(__file__).with_name("templates")
+#: characters a line of the PDF's text pages (10 pt) and of a table page's note (8 pt) holds on landscape A4
+TEXT_WIDTH = 130
+NOTE_WIDTH = 175
 
 
 @dataclass
@@ -193,7 +196,9 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
         matrix=matrix, matrix_columns=COLUMNS, matrix_figure=matrix_png,
         scenarios_header=sh, scenarios_rows=srows, notes=doc["notes"],
         detection_header=dh, detection_rows=drows, fa_header=fh, fa_rows=frows,
-        pl_header=ph, pl_rows=prows, paper_rows=any_paper, paper_source=tables.PAPER_SOURCE,
+        pl_header=ph, pl_rows=prows, pseudo_linear_note=tables.pseudo_linear_note(any_paper),
+        detection_note=tables.DETECTION_NOTE, false_alarms_note=tables.FALSE_ALARMS_NOTE,
+        isolation_note=tables.ISOLATION_NOTE,
         confusions=confusions, figure_sections=fig_sections, design_rows=tables.design_descriptions(a),
         prov_header=vh, prov_rows=vrows, definitions=definitions, results_name=Path(doc["results"]).name,
     )
@@ -224,14 +229,17 @@ def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str
         chunk.append((r, h))
         used += h
     chunks = chunks + [chunk] if chunk or not chunks else chunks
+    note = _wrap(note, NOTE_WIDTH)
+    # the table below the note, lower by its lines past two (8 pt: some 0.017 of the page's height each)
+    top = 0.87 - 0.017 * max(0, note.count("\n") + 1 - 2) if note else 0.87
     pages = []
     for k, chunk in enumerate(chunks):
         fig = Figure(figsize=(11.69, 8.27), dpi=100)
         fig.text(0.04, 0.95, title + (f" (continued {k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
                  fontsize=14, weight="bold", va="top")
         if note:
-            fig.text(0.04, 0.91, note, fontsize=8, va="top", wrap=True)
-        ax = fig.add_axes((0.03, 0.05, 0.94, 0.82))
+            fig.text(0.04, 0.91, note, fontsize=8, va="top")
+        ax = fig.add_axes((0.03, 0.05, 0.94, top - 0.05))
         ax.axis("off")
         if chunk:
             labels = [_wrap(h, 16) for h in header]
@@ -261,6 +269,23 @@ def _wrap(text: str, width: int) -> str:
     return "\n".join(textwrap.wrap(text, width)) if len(text) > width else text
 
 
+def _text_pages(title: str, paragraphs: list[str], lines_per_page: int = 36) -> list[Figure]:
+    """A section's explanatory text as landscape A4 pages: its title, then the paragraphs wrapped to some
+    :data:`TEXT_WIDTH` characters of 10 pt a line, continued on further pages past ``lines_per_page`` lines."""
+    lines: list[str] = []
+    for para in paragraphs:
+        lines += ([""] if lines else []) + _wrap(para, TEXT_WIDTH).split("\n")
+    chunks = [lines[i:i + lines_per_page] for i in range(0, len(lines), lines_per_page)] or [[]]
+    pages = []
+    for k, chunk in enumerate(chunks):
+        fig = Figure(figsize=(11.69, 8.27), dpi=100)
+        fig.text(0.06, 0.92, title + (f" (continued {k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
+                 fontsize=18, weight="bold", va="top")
+        fig.text(0.06, 0.85, "\n".join(chunk), fontsize=10, va="top", linespacing=1.5)
+        pages.append(fig)
+    return pages
+
+
 def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[Figure]:
     """The PDF's pages in order: title, leaderboard, matrix, tables, the figures' sections, definitions."""
     doc = a.document
@@ -280,18 +305,24 @@ def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[
     for did, rows in tables.matrix_by_design(a):
         h, r = tables.matrix(rows)
         pages += _table_pages(f"Performance and robustness matrix: {did}", h, r, tables.MATRIX_NOTE)
-    for name, (h, r) in (("Scenarios and requirements", tables.scenarios(a)),
-                         ("Detection time", tables.detection(a)), ("False alarms", tables.false_alarms(a))):
-        pages += _table_pages(name, h, r)
+    pages += _table_pages("Scenarios and requirements", *tables.scenarios(a))
+    if doc["notes"]:
+        pages += _text_pages("Scenarios and requirements: notes", doc["notes"])
+    pages += _table_pages("Detection time", *tables.detection(a), tables.DETECTION_NOTE)
+    pages += _table_pages("False alarms", *tables.false_alarms(a), tables.FALSE_ALARMS_NOTE)
     h, r, any_paper = tables.pseudo_linear(a)
     if r:  # (a campaign of nonlinear flights has none)
-        pages += _table_pages("Pseudo-linear table (seed paper's layout)", h, r,
-                              ("Paper's numbers as context: " + tables.PAPER_SOURCE) if any_paper else "")
+        pages += _table_pages("Pseudo-linear table (seed paper's layout)", h, r, tables.pseudo_linear_note(any_paper))
     for d in doc["designs"]:
         h, r = tables.confusion(d)
-        pages += _table_pages(f"Isolation: confusion matrix of {d['id']}", h, r)
-    for sec in sections:
+        pages += _table_pages(f"Isolation: confusion matrix of {d['id']}", h, r, tables.ISOLATION_NOTE)
+    for sec in sections:  # the HTML's text of each section before its figures
+        pages += _text_pages(sec["title"], [sec["text"]] + ([] if sec["figures"] else
+                                                           ["Not available for this campaign."]))
         pages += [f.figure for f in sec["figures"]]
     pages += _table_pages("Designs", *tables.designs(a))
-    pages += _table_pages("Definitions", ["figure", "definition"], _definitions(a))
+    name = Path(doc["results"]).name
+    pages += _table_pages("Definitions", ["figure", "definition"], _definitions(a),
+                          f"Rebuild this report from the results file alone: fes report {name} -o DIR; figures as "
+                          f"JSON: fes fom {name} --json.")
     return pages

@@ -21,6 +21,18 @@ LEADERBOARD_RULE = ("Ranked lexicographically, as the ADDSAFE assessment: first 
 MATRIX_NOTE = ("Each cell is checked against the scenario's requirement: met, not met, or n/a (the design does not "
                "address the scenario's fault, a fault-free scenario's detection columns, or a figure the requirement "
                "does not ask for), with its value and note.")
+#: what the detection-time, false-alarm and isolation tables hold (the HTML's and the PDF's text)
+DETECTION_NOTE = ("Over the scored faulty runs of each scenario a design addresses. Std is the sample standard "
+                  "deviation (none for a single detection); missed detections with their exact one-sided 95 % "
+                  "Clopper-Pearson upper bound. A design raises its alarms at its sample hits, so a detection time "
+                  "is known to one sample time (the resolution column).")
+FALSE_ALARMS_NOTE = ("Over every scored run (fault-free runs, and faulty runs before the onset). Rates with exact "
+                     "Clopper-Pearson 95 % intervals, two-sided and one-sided upper (with zero events in N runs the "
+                     "one-sided bound is 1 - 0.05^(1/N)). False alarms per hour use the fault-free flight time after "
+                     "the masking time as exposure, with the exact one-sided 95 % Poisson upper bound.")
+ISOLATION_NOTE = ("Confusion matrix per design over the scored runs: the true fault (mode.target, none when "
+                  "fault-free) against the alarm classes raised first (in the detection window; after the masking "
+                  "time in a fault-free run).")
 
 #: The seed paper's published pseudo-linear results (H-infinity global filter, 16 states, 10 inputs, 1 output,
 #: 509 LTI plants of the Airbus benchmark, fault at t = 2 s): mean, min, max, std of the detection time (s).
@@ -32,6 +44,14 @@ PAPER_PSEUDO_LINEAR = {
 }
 PAPER_SOURCE = ("seed paper (ADDSAFE, H-infinity global filter, 509 LTI plants, fault at 2 s; "
                 "nonlinear simulator at one flight condition: liquid 0.6 s, solid 1.24 s, disconnection 0.42 s)")
+
+
+def pseudo_linear_note(any_paper: bool) -> str:
+    """What the pseudo-linear table holds, and where the paper's numbers beside it come from."""
+    text = ("Detection time per case of the scenarios flown on the grid of linear plants, in the seed paper's layout "
+            "(mean, min, max, std).")
+    return text + (f" The paper's numbers are shown as context only: {PAPER_SOURCE}; other aircraft model, other "
+                   "fault sizes." if any_paper else "")
 
 
 def _ci(r: dict) -> str:
