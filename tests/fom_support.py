@@ -49,8 +49,9 @@ def scenario(id, n_rows, duration=30.0, members=(), requirements=None, parameter
 
 
 def design(id, alarms=("any",), sample_time=0.01, cost=None, estimates=(), settings=None, evaluation="",
-           closed_loop=False):
+           closed_loop=False, linear=None):
     return {"id": id, "alarm_names": list(alarms), "sample_time": sample_time, "closed_loop": closed_loop,
+            "linear": linear,
             "cost": cost if cost is not None else {"states": 2, "inputs": 3, "outputs": 2},
             "estimate_names": list(estimates), "settings": settings or {}, "evaluation": evaluation}
 
@@ -116,7 +117,7 @@ def write_results(path, scenarios, designs, events=(), masking_time=0.0, run_sta
         dg.create_dataset("version", data=_strs("1" for _ in designs), dtype=STR)
         dg.create_dataset("type", data=_strs("fdd.design" for _ in designs), dtype=STR)
         dg.create_dataset("closed_loop", data=np.array([d.get("closed_loop", False) for d in designs], bool))
-        for k in ("alarm_names", "estimate_names", "cost", "settings"):
+        for k in ("alarm_names", "estimate_names", "cost", "settings", "linear"):
             dg.create_dataset(k, data=_strs(json.dumps(d[k]) for d in designs), dtype=STR)
         for k, default in (("residual_names", ["r"]), ("residual_units", [])):
             dg.create_dataset(k, data=_strs(json.dumps(d.get(k, default)) for d in designs), dtype=STR)

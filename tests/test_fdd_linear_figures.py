@@ -132,3 +132,23 @@ def test_an_fdd_statespace_record_is_read_at_its_sample_time(capsys, tmp_path):
                  "--json"]) == 0
     (fig,) = json.loads(capsys.readouterr().out)
     assert fig["design"] == "my_ss" and fig["sample_time"] == 0.02
+
+
+def test_a_campaign_records_the_figures_of_the_designs_that_have_a_filter(model):
+    """What the results file keeps of a design (fes.campaign.worker.design_info): the figures on the shipped
+    design model for a state-space filter, why not for one the model cannot take, nothing for other designs."""
+    from fes.fdd.linear_figures import design_figures
+    from fes.fdd.reference.hinf import HinfGlobal
+    from fes.fdd.reference.local_monitor import LocalMonitor
+
+    rec = design_figures(HinfGlobal())
+    direct = linear_figures(load_statespace(shipped_filter_path()), model).as_dict()
+    assert rec["condition"]["trim"] == "trim_rcam_design"
+    assert rec["structure"] == direct["structure"] and rec["panel_gain"] == pytest.approx(direct["panel_gain"])
+    assert design_figures(LocalMonitor()) is None
+
+    class Other:
+        statespace_filter = StateSpaceFilter(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)),
+                                             inputs=["sen_q.measured"], source="other.npz")
+
+    assert "the design model gives no signal 'sen_q.measured'" in design_figures(Other())["not_computed"]

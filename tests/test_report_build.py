@@ -355,3 +355,23 @@ def test_no_empty_detection_figures_for_a_fault_no_design_addresses(tmp_path):
     assert figs.sweep(lateral, "s") is None and figs.robustness(lateral, "s") is None
     both = assess(write_results(tmp_path / "x.h5", [sc], [design("mon", ("jam.act_x",))], pulse(0, 11.0)))
     assert figs.sweep(both, "s") is not None and figs.robustness(both, "s") is not None
+
+
+def test_the_linear_figures_of_a_state_space_design_are_tabled(tmp_path):
+    """A design the campaign recorded linear figures of gets a row: its panels' gains, its structure matrix,
+    decoupling, sensitivity condition and fault-to-noise gap; without such a design, no section."""
+    from fes.report import build, tables
+
+    lin = {"condition": {"trim": "trim_x", "tas": 80.0, "altitude": 300.0}, "residuals": ["r1", "r2"],
+           "panels": ["ail_li", "rudder"], "panel_gain": [0.983, 2.37], "structure": [[1, 0], [1, 1]],
+           "decoupling": 4e-5, "sensitivity_condition": 0.415, "fault_to_noise_gap": 0.133}
+    sc = scenario("free", 2, requirements=[requirement()])
+    a = assess(write_results(tmp_path / "r.h5", [sc], [design("ss", linear=lin), design("py")]))
+    header, rows = tables.linear_figures(a)
+    assert rows == [["ss", "trim_x (80 m/s, 300 m)", "ail_li 0.983, rudder 2.37", "r1: 1 0 / r2: 1 1", "4e-05",
+                     "0.415", "0.133"]]
+    page = lhtml.fromstring(build._html(a, [], ""))
+    table = page.xpath("//table[@id='linear']")[0]
+    assert [td.text_content() for td in table.xpath(".//tbody/tr/td")] == rows[0]
+    b = assess(write_results(tmp_path / "s.h5", [sc], [design("py")]))
+    assert tables.linear_figures(b)[1] == [] and not lhtml.fromstring(build._html(b, [], "")).xpath("//table[@id='linear']")

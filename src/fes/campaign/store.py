@@ -605,6 +605,7 @@ def _write_designs(out: h5py.File, designs: list[dict]) -> None:
         "cost": _str_array(json.dumps(d["cost"], sort_keys=True) for d in designs),
         "settings": _str_array(json.dumps(d.get("settings", {}), sort_keys=True) for d in designs),
         "evaluation": _str_array(d.get("evaluation", "") for d in designs),
+        "linear": _str_array(json.dumps(d.get("linear"), sort_keys=True) for d in designs),
     })
 
 

@@ -60,7 +60,15 @@ def design_info(block) -> dict:
         # nominal settings (SI, first run) and residual evaluation rule: the report draws thresholds from them
         "settings": _nominal_settings(block),
         "evaluation": str(getattr(getattr(block, "design", None), "evaluation", "") or ""),
+        # Varga's figures of a state-space filter on the lateral design model (fes designs linear)
+        "linear": _linear_figures(block),
     }
+
+
+def _linear_figures(block) -> dict | None:
+    from ..fdd.linear_figures import design_figures
+
+    return design_figures(getattr(block, "design", None))
 
 
 def _nominal_settings(block) -> dict:

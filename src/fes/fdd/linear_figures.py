@@ -55,6 +55,7 @@ class LinearFigures:
     decoupling: float
     sensitivity_condition: float
     fault_to_noise_gap: float
+    panel_gain: np.ndarray  # ||R_f,j||_inf, each panel's fault over all residuals (per rad)
     noise_gain: float  # ||R_w||_inf
     command_gain: float  # ||R_d||_inf
     reads: str  # "positions" or "commands"
@@ -63,7 +64,7 @@ class LinearFigures:
 
     def as_dict(self) -> dict:
         d = asdict(self)
-        for k in ("fault_gain", "steady_gain", "structure"):
+        for k in ("fault_gain", "steady_gain", "structure", "panel_gain"):
             d[k] = np.asarray(d[k]).tolist()
         d["structure"] = [[int(v) for v in row] for row in d["structure"]]
         return d
@@ -98,13 +99,29 @@ def linear_figures(filt: StateSpaceFilter, model: LateralModel, tolerance: float
     weakest = float(seen.min()) if seen.size else 0.0
     return LinearFigures(
         residuals=list(filt.residuals) or [f"r{i + 1}" for i in range(filt.n_outputs)], panels=list(PANELS),
-        fault_gain=fault_gain, steady_gain=steady, structure=structure,
+        fault_gain=fault_gain, steady_gain=steady, structure=structure, panel_gain=column,
         decoupling=command_gain / float(column.max()) if largest > 0 else float("inf"),
         sensitivity_condition=weakest / float(column.max()) if seen.size else 0.0,
         fault_to_noise_gap=weakest / noise_gain if noise_gain > 0 else float("inf"),
         noise_gain=noise_gain, command_gain=command_gain, reads=reads, sample_time=float(filt.dt),
         tolerance=tolerance,
     )
+
+
+def design_figures(design) -> dict | None:
+    """What a results file records of a design's linear figures: :meth:`LinearFigures.as_dict` on the shipped
+    design model, with its ``condition``; ``{"not_computed": why}`` for a filter the model cannot take; None
+    for a design without a state-space filter (``statespace_filter``)."""
+    filt = getattr(design, "statespace_filter", None)
+    if filt is None:
+        return None
+    from .reference.lateral import load_model, shipped_model_path
+
+    try:
+        model = load_model(shipped_model_path())
+        return {"condition": model.condition, **linear_figures(filt, model).as_dict()}
+    except UsageError as exc:
+        return {"not_computed": exc.message}
 
 
 def _what_it_reads(inputs: list[str], source: str) -> str:

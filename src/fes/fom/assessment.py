@@ -179,6 +179,7 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
             "residual_names": info["residual_names"], "residual_units": info["residual_units"],
             "estimate_names": info["estimate_names"], "sample_time_s": info["sample_time"], "cost": cost,
             "totals": totals, "scenarios": by_scenario, "confusion": stats.confusion(dr), "robustness": robust,
+            "linear": info["linear"],
         })
         cells_not_met = sum(1 for r in matrix_rows if r["design"] == did
                             for c in r["cells"].values() if c["status"] == mx.NOT_MET)

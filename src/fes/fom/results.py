@@ -167,6 +167,7 @@ class CampaignResults:
             "cost": _json(d.get("cost"), {}),
             "settings": _json(d.get("settings"), {}) if "settings" in d else None,
             "evaluation": str(d.get("evaluation", "")),
+            "linear": _json(d.get("linear"), None),  # (older files have none)
         }
         return out
 

@@ -177,6 +177,7 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
     fh, frows = tables.false_alarms(a)
     ph, prows, any_paper = tables.pseudo_linear(a)
     vh, vrows = tables.provenance(a)
+    lin_h, lin_rows = tables.linear_figures(a)
     confusions = []
     for d in doc["designs"]:
         h, r = tables.confusion(d)
@@ -200,6 +201,7 @@ def _html(a: Assessment, sections: list[dict], matrix_png: str) -> str:
         detection_note=tables.DETECTION_NOTE, false_alarms_note=tables.FALSE_ALARMS_NOTE,
         isolation_note=tables.ISOLATION_NOTE,
         confusions=confusions, figure_sections=fig_sections, design_rows=tables.design_descriptions(a),
+        linear_header=lin_h, linear_rows=lin_rows, linear_note=tables.LINEAR_NOTE,
         prov_header=vh, prov_rows=vrows, definitions=definitions, results_name=Path(doc["results"]).name,
     )
 
@@ -321,6 +323,9 @@ def _pdf_pages(a: Assessment, sections: list[dict], matrix_fig: Figure) -> list[
                                                            ["Not available for this campaign."]))
         pages += [f.figure for f in sec["figures"]]
     pages += _table_pages("Designs", *tables.designs(a))
+    lin_h, lin_rows = tables.linear_figures(a)
+    if lin_rows:
+        pages += _table_pages("Linear figures", lin_h, lin_rows, tables.LINEAR_NOTE)
     name = Path(doc["results"]).name
     pages += _table_pages("Definitions", ["figure", "definition"], _definitions(a),
                           f"Rebuild this report from the results file alone: fes report {name} -o DIR; figures as "

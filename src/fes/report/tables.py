@@ -225,6 +225,36 @@ def design_descriptions(a: Assessment) -> list[dict]:
     return out
 
 
+LINEAR_NOTE = ("Varga's linear figures of the designs given as state-space filters, on the global filters' lateral "
+               "design model (fes designs linear): each panel's fault gain ||R_f,j|| (H-infinity norm, per rad of "
+               "a deviation of the panel from its servo model), the structure matrix (1 where a residual responds), "
+               "the decoupling from the commands ||R_d|| / max ||R_f,j|| (0: blind to them), the fault sensitivity "
+               "condition min / max ||R_f,j|| and the fault-to-noise gap min ||R_f,j|| / ||R_w|| (the gusts in SI "
+               "units). A linear property of the filter at one flight condition, no flight's result.")
+
+
+def linear_figures(a: Assessment) -> tuple[list[str], list[list[str]]]:
+    """The designs' linear figures (:mod:`fes.fdd.linear_figures`, recorded by the campaign) as text rows; no
+    rows where no design has a state-space filter."""
+    rows = []
+    header = ["design", "design point", "fault gain per panel", "structure", "decoupling", "sensitivity condition",
+              "fault-to-noise gap"]
+    for d in a.document["designs"]:
+        lin = d.get("linear")
+        if not lin:
+            continue
+        if "not_computed" in lin:
+            rows.append([d["id"], "", f"not computed: {lin['not_computed']}", "", "", "", ""])
+            continue
+        c = lin.get("condition", {})
+        point = f"{c.get('trim', '?')} ({fmt(c.get('tas'))} m/s, {fmt(c.get('altitude'))} m)"
+        gains = ", ".join(f"{p} {fmt(g)}" for p, g in zip(lin["panels"], lin["panel_gain"]))
+        structure = " / ".join(f"{r}: {' '.join(map(str, s))}" for r, s in zip(lin["residuals"], lin["structure"]))
+        rows.append([d["id"], point, gains, structure, fmt(lin["decoupling"]), fmt(lin["sensitivity_condition"]),
+                     fmt(lin["fault_to_noise_gap"])])
+    return header, rows
+
+
 def matrix_by_design(a: Assessment) -> list[tuple[str, list[tuple[str, dict]]]]:
     """The performance matrix as ``(design, [(scenario, cells)])`` in the leaderboard's order, each ``cells``
     a column -> ``{status, value, note}`` (:data:`fes.fom.matrix.COLUMNS`)."""
