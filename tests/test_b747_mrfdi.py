@@ -162,6 +162,20 @@ def test_mrfdi_tells_the_four_situations_apart(passive):
     assert np.all((first[SITUATIONS >= 2] >= ONSET + decision) & (first[SITUATIONS >= 2] < ONSET + decision + 5.0))
 
 
+def test_mrfdi_outputs_the_thresholds_of_its_two_decision_channels(mixed_db):
+    """What the report draws on the MRFDI's residuals: the thresholds Table 3 holds the actuator-feedback RMS and
+    the parameter variance against, NaN on the residuals it decides nothing on."""
+    asm = assemble(mixed_db, "b747_fault_free", 2, seed=0, extra_members=["b747_mrfdi"])
+    seen = []
+    Engine(asm.graph).run(0.1, observers=[lambda k, t, view: seen.append(np.array(view["b747_mrfdi.thresholds"]))])
+    block = asm.graph.blocks["b747_mrfdi"]
+    expect = np.full(len(block.residual_names), np.nan)
+    expect[1], expect[2] = block.settings["actuator_threshold"][0], block.settings["parameter_threshold"][0]
+    assert list(block.residual_names[1:3]) == ["actuator_rms", "parameter_variance"] and expect[1] > 0
+    for s in seen:
+        np.testing.assert_array_equal(s, np.broadcast_to(expect, s.shape))
+
+
 def test_mrfdi_channels_have_margins_on_both_sides_of_their_thresholds(passive, mixed_db):
     asm, res = passive
     r = res["b747_mrfdi.residuals"]

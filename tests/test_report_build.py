@@ -375,3 +375,27 @@ def test_the_linear_figures_of_a_state_space_design_are_tabled(tmp_path):
     assert [td.text_content() for td in table.xpath(".//tbody/tr/td")] == rows[0]
     b = assess(write_results(tmp_path / "s.h5", [sc], [design("py")]))
     assert tables.linear_figures(b)[1] == [] and not lhtml.fromstring(build._html(b, [], "")).xpath("//table[@id='linear']")
+
+
+def test_of_many_residuals_those_a_design_decides_on_come_first_with_their_thresholds(tmp_path):
+    """A design of a rule of its own (the MRFDI) that logs thresholds on two of its six residuals: asked for
+    three, those two with their thresholds (one line each, not mirrored: an RMS and a variance), then the one
+    of the others that moves most, though larger raw values elsewhere would have won."""
+    t = np.arange(0, 5.01, 0.1)
+    r = np.zeros((3, len(t), 6))
+    r[:, :, 1], r[:, :, 2] = 0.2, 0.05
+    r[:, :, 0], r[:, :, 3], r[:, :, 4], r[:, :, 5] = 40.0, 20.0, 10.0, 30.0
+    thr = np.full(r.shape, np.nan)
+    thr[:, :, 1], thr[:, :, 2] = 0.1, 0.25
+    sc = scenario("s", 3, duration=5.0, traces={"mon.residuals": r, "mon.thresholds": thr}, time=t,
+                  nominal_first=True)
+    own = design("mon")
+    own.update(residual_names=[f"c{i}" for i in range(6)])
+    a = assess(write_results(tmp_path / "own.h5", [sc], [own]))
+    fig = figs.residuals(a, "s", "mon", max_channels=3)
+    assert [ax.get_ylabel() for ax in fig.axes] == ["c0", "c1", "c2"]
+    assert "those it decides on, then those that move most" in fig._suptitle.get_text()
+    for ax, level in zip(fig.axes[1:], (0.1, 0.25)):
+        drawn = [line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"]
+        assert drawn == [pytest.approx(level)]
+    assert "threshold (the design's)" in [x.get_text() for x in fig.axes[0].get_legend().get_texts()]

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.14-1">
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="2026.12.25-1">
   <description>Record types of the seed paper's B747 case (Jaganraj and Velu, IJITEE 8(7), 2019): the
     longitudinal linear plant (fes.aircraft.b747), the altitude-hold autopilot (fes.systems.autopilot), the
     twin-elevator allocation (fes.systems.allocation), the identification case of fes identify
@@ -138,6 +138,7 @@
       <parameter name="warmup" dimension="time" default="100" min="0"><description>No decision before this time.</description></parameter>
       <input name="in*"><description>The declared bus signals, in the design's order (wired by the block).</description></input>
       <output name="residuals" shape="n_res" feedthrough="in*"><description>actuator_feedback, actuator_rms, parameter_variance, then the deviations of the 24 parameters from the baseline.</description></output>
+      <output name="thresholds" shape="n_res" feedthrough="in*"><description>The thresholds Table 3 holds actuator_rms and parameter_variance against (actuator_threshold, parameter_threshold; NaN for the other residuals), for the report to draw.</description></output>
       <output name="alarms" shape="n_alarm" feedthrough="in*"><description>Actuator fault, instrument fault, uncontrolled disturbance (Table 3), latched.</description></output>
       <output name="estimates" shape="n_est" feedthrough="in*"><description>FTFC only: allocation, 1.0 where control is on the secondary actuator (Table 4).</description></output>
       <output name="failed" feedthrough="in*"/>

@@ -285,8 +285,12 @@ class Design:
     #: ``(n_runs, n_residuals)`` or what broadcasts to it, NaN for a residual no threshold applies to (the
     #: estimate a CUSUM accumulates, beside the statistic), None where the design does not say. Set by a
     #: design of ``evaluation`` ``"adaptive"`` (the moving threshold) or ``"cusum"`` (its bound, on the
-    #: statistic's column), so that the report draws the threshold the rule applied
+    #: statistic's column), or of :attr:`sets_threshold`, so that the report draws the threshold the rule applied
     threshold: np.ndarray | None = None
+    #: True for a design of a rule of its own (``evaluation`` ``""``) that sets :attr:`threshold` on the residuals
+    #: it decides on (the MRFDI's actuator-feedback RMS and parameter variance): its block outputs them too, and
+    #: the report draws those residuals first
+    sets_threshold: bool = False
 
     def reset(self, n_runs: int, settings: Mapping[str, np.ndarray], ctx: DesignContext) -> None:
         """Start ``n_runs`` runs. ``settings``: name -> per-run SI array ``(n_runs, *shape)``."""
@@ -730,7 +734,7 @@ class DesignBlock(Block):
         if self.estimate_names:
             self.add_output("estimates", (len(self.estimate_names),), feedthrough=ft)
         #: whether the block outputs the threshold the design applied (a fixed one is its setting)
-        self.applies_thresholds = design.evaluation in APPLIED_THRESHOLD_RULES
+        self.applies_thresholds = design.evaluation in APPLIED_THRESHOLD_RULES or bool(design.sets_threshold)
         if self.applies_thresholds:
             self.add_output("thresholds", (len(self.residual_names),), feedthrough=ft)
         self.add_output("failed", (), feedthrough=ft)

@@ -146,6 +146,7 @@ class Mrfdi(Design):
         "sen_b747_theta.measured",
     )
     residuals = ("actuator_feedback", "actuator_rms", "parameter_variance") + PARAMETER_NAMES
+    sets_threshold = True  # on actuator_rms and parameter_variance (Table 3's two channels)
     alarms = ("actuator.act_b747_elevator", "sensor.sen_b747_elevator", "disturbance")
     #: per run: 3 reference models, 6 two-state filters, the least squares' information (21, symmetric) and
     #: right-hand side (24), 4 energies and the actuator-feedback mean square
@@ -201,6 +202,9 @@ class Mrfdi(Design):
         self.t_actuator = np.full(n_runs, np.nan)  # first time each channel rose after the warm-up
         self.t_parameter = np.full(n_runs, np.nan)
         self.flags = np.zeros((n_runs, 3), dtype=bool)
+        # the thresholds the decision holds the RMS and the variance against (the others decide nothing)
+        self.threshold = np.full((n_runs, len(self.residuals)), np.nan)
+        self.threshold[:, 1], self.threshold[:, 2] = self.a_threshold, self.p_threshold
 
     def step(self, t, u):
         primary, feedback, elevator_cmd, throttle_cmd, airspeed, alpha, q, theta = u.T

@@ -113,8 +113,9 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     an adaptive one over time (the nominal run's dashed, the repetitions' faint), a CUSUM's bound on its
     statistic's panel. In a file without them (written before FES logged them, or a design that does not say),
     its ``threshold`` setting: the rule ``threshold``'s, an adaptive rule's base (the legend says so), none for a
-    CUSUM. Every residual, up to ``max_channels``; of more, those that move most against their threshold (or
-    their largest value where none is recorded), in their order, the title saying which."""
+    CUSUM. Every residual, up to ``max_channels``; of more, those with a threshold first (the ones the design
+    decides on), then those that move most against their threshold (or their largest value where none is
+    recorded), in their order, the title saying which."""
     res = a.results
     sc = res.scenarios[scenario]
     signal = f"{design}.residuals"
@@ -141,6 +142,7 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     thr = settings.get("threshold") if rule != "cusum" else None
     thr = None if thr is None else np.broadcast_to(np.asarray(thr, dtype=float).reshape(-1), (y.shape[2],))
     channels = np.arange(y.shape[2])
+    some_decide = False  # some residuals, not all, have a threshold: those are drawn first
     if y.shape[2] > max_channels:
         ref = np.broadcast_to(1.0 if thr is None else thr, y.shape)
         if applied is not None:
@@ -148,7 +150,10 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
         with np.errstate(invalid="ignore", divide="ignore"):
             ratio = np.abs(y) / ref
         peak = np.max(np.where(np.isnan(ratio), -1.0, ratio), axis=(0, 1))
-        channels = np.sort(np.argsort(-peak, kind="stable")[:max_channels])
+        # the residuals a threshold is applied to first (those the design decides on), then the others
+        decides = logged | (np.isfinite(thr) if thr is not None else False)
+        channels = np.sort(np.lexsort((-peak, ~decides))[:max_channels])
+        some_decide = bool(decides.any() and not decides.all())
     k = len(channels)
     # each residual in the unit its design shows it in (Design.residual_units; computed in SI), where it says
     shown = list(info.get("residual_units") or ())
@@ -199,7 +204,9 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
         axes[0].legend(handles.values(), handles.keys(), loc="upper left", fontsize=7, ncol=4, framealpha=0.8)
     axes[-1].set_xlabel("time [s]")
     extra = "" if len(keep) == len(here) else f", first {max_runs} of {len(here) - int(dr.nominal[here].sum())}"
-    which = "" if k == y.shape[2] else f"; the {k} of its {y.shape[2]} residuals that move most"
+    which = "" if k == y.shape[2] else (f"; the {k} of its {y.shape[2]} residuals that move most" if not some_decide
+                                        else f"; {k} of its {y.shape[2]} residuals: those it decides on, then those "
+                                        "that move most")
     fig.suptitle(f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run"
                  f"{which})", fontsize=10)
     if not logged.any() and thr is None:
@@ -211,10 +218,11 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
 
 def _applied_thresholds(ax, t: np.ndarray, h: np.ndarray, nominal: np.ndarray, rule: str) -> None:
     """The thresholds a rule applied on one residual's panel, ``h`` (runs, T) in the panel's unit: plus and minus
-    for an adaptive rule (it holds ``|r|`` against them), plus only for a CUSUM (its statistic is not negative);
+    for an adaptive rule (it holds ``|r|`` against them), plus only for a CUSUM (its statistic is not negative)
+    and for a design's rule of its own (:attr:`fes.fdd.api.Design.sets_threshold`: the MRFDI's RMS and variance);
     one line where every run's is the same constant (a CUSUM's bound)."""
-    signs = (1,) if rule == "cusum" else (1, -1)
-    kind = "CUSUM" if rule == "cusum" else "adaptive"
+    signs = (1, -1) if rule == "adaptive" else (1,)
+    kind = {"cusum": "CUSUM", "adaptive": "adaptive"}.get(rule, "the design's")
     fin = h[np.isfinite(h)]
     if fin.min() == fin.max():
         for s in signs:
