@@ -411,6 +411,9 @@ def _from_scenario(args, db, subject, record, probe):
         block = asm.graph.blocks[record.id]
         # a call past the limit fails the design's runs (the block records it), the flight goes on without it
         design = limited(block.design, args.timeout)
+        if not args.json:  # (the suite's lines come after the flights: say what is taking the time)
+            what = "the nominal run" if first == 0 else f"{n} Monte Carlo run(s)"
+            print(f"flying {args.scenario}: {what} x {duration:g} s ...", file=sys.stderr, flush=True)
         with CallTimer(args.timeout, active=not isinstance(design, IsolatedDesign)) as timer:
             with timer.watching(design):
                 res = Engine(asm.graph).run(duration, log=log)
