@@ -165,6 +165,11 @@ def test_tracking_scores_the_flight_a_closed_loop_design_keeps(tmp_path):
     assert cells["free", "ftfc"]["status"] == MET and cells["free", "ftfc"]["value"].startswith("max 7 (run 3)")
     assert cells["jam", "monitor"]["status"] == NA and cells["free", "monitor"]["status"] == NA
     assert [r["tracking_error"] for r in a.per_run("ftfc")] == [5.0, 20.0, 30.0, 7.0, 2.0]
+    # a closed-loop design's run that diverged kept no flight: the cell is not met, whatever the others kept
+    c = assess(write_results(tmp_path / "d.h5", [jam, free], designs, run_status={4: "diverged"}))
+    cell = next(r["cells"]["tracking"] for r in c.document["matrix"]["rows"] if r["scenario"] == "free"
+                and r["design"] == "ftfc")
+    assert cell["status"] == NOT_MET and cell["value"] == "max 7 (run 3), mean 7; 1 run(s) diverged"
     # a requirement without a tracking bound leaves the column out, as does one whose signal was not logged
     # (then, for the closed-loop design, not met: the campaign did not log what the requirement scores)
     other = scenario("other", 1, members=[fault("f", onset=10.0)], time=t,

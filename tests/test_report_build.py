@@ -220,7 +220,7 @@ def test_an_adaptive_design_s_figure_draws_the_threshold_its_rule_applied(tmp_pa
     lines = {line.get_label(): line for line in ax.get_lines()}
     assert "threshold (base; the applied one is not recorded)" not in lines
     applied = lines["threshold (adaptive), nominal run"]
-    assert any(c.get_label() == "threshold (adaptive), repetitions" for c in ax.collections)
+    assert any(c.get_label() == "threshold (adaptive), repetitions' 10-90 %" for c in ax.collections)
     t, thr = applied.get_xdata(), applied.get_ydata()
     assert thr.max() > 1.5 * thr.min() > 0  # it moves with |cmd.y|
 
@@ -394,8 +394,33 @@ def test_of_many_residuals_those_a_design_decides_on_come_first_with_their_thres
     a = assess(write_results(tmp_path / "own.h5", [sc], [own]))
     fig = figs.residuals(a, "s", "mon", max_channels=3)
     assert [ax.get_ylabel() for ax in fig.axes] == ["c0", "c1", "c2"]
-    assert "those it decides on, then those that move most" in fig._suptitle.get_text()
+    assert "those it decides on, then those that move most" in " ".join(fig._suptitle.get_text().split())
     for ax, level in zip(fig.axes[1:], (0.1, 0.25)):
         drawn = [line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"]
         assert drawn == [pytest.approx(level)]
     assert "threshold (the design's)" in [x.get_text() for x in fig.axes[0].get_legend().get_texts()]
+
+
+def test_a_threshold_s_peaks_do_not_flatten_the_residuals(tmp_path):
+    """An adaptive threshold that spikes to 100 on command steps over residuals of a few tenths: the axis holds
+    the residuals and the typical threshold, says it clips; a CUSUM statistic far past its bound gets a log
+    scale, linear up to the bound."""
+    t = np.arange(0, 20.01, 0.1)
+    r = np.random.default_rng(0).normal(0, 0.1, (3, len(t), 2))
+    r[:, :, 1] = np.linspace(0, 8000, len(t))  # a statistic growing far past its bound
+    thr = np.full(r.shape, 0.3)
+    thr[:, ::40, 0] = 100.0  # peaks
+    thr[:, :, 1] = 92.5
+    sc = scenario("s", 3, duration=20.0, traces={"ad.residuals": r, "ad.thresholds": thr}, time=t,
+                  nominal_first=True)
+    a = assess(write_results(tmp_path / "r.h5", [sc], [design("ad", evaluation="adaptive"),
+                                                        design("cu", evaluation="cusum")]))
+    ax = figs.residuals(a, "s", "ad").axes[0]
+    low, high = ax.get_ylim()
+    assert 0.45 < high < 1.0 and low == -high  # 1.15 x 1.5 x the typical 0.3, not 100
+    assert any("axis clipped" in x.get_text() for x in ax.texts)
+    sc2 = scenario("s", 3, duration=20.0, traces={"cu.residuals": r, "cu.thresholds": thr * [np.nan, 1]}, time=t,
+                   nominal_first=True)
+    b = assess(write_results(tmp_path / "c.h5", [sc2], [design("cu", evaluation="cusum")]))
+    panel = figs.residuals(b, "s", "cu").axes[1]
+    assert panel.get_yscale() == "symlog"

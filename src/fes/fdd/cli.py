@@ -168,7 +168,7 @@ def _linear(args) -> int:
             print(f"  {res:<{w + 2}}" + "".join(f"{v:>17d}" for v in r.structure[i]))
         print(f"  decoupling from the commands, ||R_d|| / max ||R_f||: {r.decoupling:.3g}")
         print(f"  fault sensitivity condition, min ||R_f,j|| / max ||R_f,j||: {r.sensitivity_condition:.3g}")
-        print(f"  fault-to-noise gap, min ||R_f,j|| / ||R_w||: {r.fault_to_noise_gap:.3g} (m/s)/rad "
+        print(f"  fault-to-noise gap, min ||R_f,j|| / ||R_w||: {r.fault_to_noise_gap:.3g} "
               f"(||R_w|| = {r.noise_gain:.3g}, the gusts in m/s and rad/s)")
     return 0
 

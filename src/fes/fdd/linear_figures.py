@@ -19,7 +19,7 @@ norm ``||.||``:
 - **fault sensitivity condition**: ``min_j ||R_f,j|| / max_j ||R_f,j||`` over the panels the filter responds to
   (1: equally sensitive to each);
 - **fault-to-noise gap**: ``min_j ||R_f,j|| / ||R_w||`` over the same panels, the weakest fault's gain over the
-  turbulence's (in (m/s) per rad, the gusts in SI units: a larger gap is a fault easier told from turbulence);
+  turbulence's, the gusts in SI units (m/s and rad/s): a larger gap is a fault easier told from turbulence;
 - each panel's steady-state gain ``R_f,ij(0)``.
 
 A discrete filter is put on the design model discretised at its sample time (zero-order hold). The norms are

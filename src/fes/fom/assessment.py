@@ -51,6 +51,9 @@ DEFINITIONS = {
                    "fewer; a design that addresses none of "
                    "the faults after those that do), then mean detection time, then cost (filter states, then "
                    "time per step per run)",
+    "tracking": "where the requirement sets one: the largest |signal - reference| of two logged signals (without a "
+                "reference, the signal's first logged value from the onset) over the logged samples from the onset "
+                "(t_mask in a fault-free run) to the end; scored for closed-loop designs, a diverged run failing it",
     "scored_runs": "every sampled run that completed; a scenario's nominal run (nominal parameters, noise and "
                    "turbulence off) is the reference the figures draw the draws against, not one of them, and is "
                    "scored only where the scenario has no sampled run",

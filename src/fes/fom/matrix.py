@@ -40,13 +40,18 @@ def _tracking_cell(stats: dict, req, design: dict) -> dict:
     if not design.get("closed_loop"):
         return _cell(NA, "", "a passive design does not fly the aircraft")
     tr = stats.get("tracking")
-    if stats["scored"] == 0:
+    # a closed-loop design flies its own simulation: a run that diverged there kept no flight (its scores leave
+    # it out; this cell does not)
+    diverged = int(stats["excluded"].get("diverged", 0))
+    if stats["scored"] == 0 and not diverged:
         return _cell(NA, "no scored run")
     if not tr:
-        return _cell(NOT_MET, "not logged", req.tracking)
+        return _cell(NOT_MET, f"{diverged} run(s) diverged" if diverged else "not logged", req.tracking)
     unit = f" {tr['unit']}" if tr.get("unit") not in (None, "", "1", "any") else ""
-    return _cell(MET if tr["max"] <= req.tracking_error else NOT_MET,
-                 f"max {tr['max']:.3g}{unit} (run {tr['worst_run']}), mean {tr['mean']:.3g}{unit}", req.tracking)
+    value = f"max {tr['max']:.3g}{unit} (run {tr['worst_run']}), mean {tr['mean']:.3g}{unit}"
+    if diverged:
+        value += f"; {diverged} run(s) diverged"
+    return _cell(MET if tr["max"] <= req.tracking_error and not diverged else NOT_MET, value, req.tracking + unit)
 
 
 def _detection_cells(stats: dict, req, applicable: bool) -> dict[str, dict]:

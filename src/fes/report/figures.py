@@ -9,6 +9,8 @@ report renders it to PNG for the HTML and to a page of the PDF.
 from __future__ import annotations
 
 import re
+import textwrap
+import warnings
 
 import numpy as np
 from matplotlib import __version__ as mpl_version
@@ -191,6 +193,8 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
                 ax.axvspan(fin.min(), fin.max(), color="#56B4E9", alpha=0.15, lw=0, label="fault onsets")
             ax.axvline(fin[0] if not nominal.any() or not np.isfinite(t_f[nominal][0]) else t_f[nominal][0],
                        color="#0072B2", lw=1.0, label="onset (nominal)")
+        _scale_to_thresholds(ax, y[:, :, c], applied[:, :, c] if logged[c] else None, nominal,
+                             thr[c] if thr is not None and not logged[c] else None, rule)
         unit = shown[c]
         label = names[c] if c < len(names) else f"r{c + 1}"
         ax.set_ylabel(f"{label} [{unit}]" if unit not in ("", "1", "any") else label)
@@ -207,8 +211,9 @@ def residuals(a: Assessment, scenario: str, design: str, max_runs: int = 200, ma
     which = "" if k == y.shape[2] else (f"; the {k} of its {y.shape[2]} residuals that move most" if not some_decide
                                         else f"; {k} of its {y.shape[2]} residuals: those it decides on, then those "
                                         "that move most")
-    fig.suptitle(f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run"
-                 f"{which})", fontsize=10)
+    title = (f"{scenario}: residuals of {design} ({int((~nominal).sum())} repetitions{extra} and the nominal run"
+             f"{which})")
+    fig.suptitle(textwrap.fill(title, 110), fontsize=10)
     if not logged.any() and thr is None:
         axes[0].set_title("no threshold recorded for this design" if rule != "cusum"
                           else "CUSUM evaluation: its threshold bounds a cumulative sum this file does not record",
@@ -230,17 +235,54 @@ def _applied_thresholds(ax, t: np.ndarray, h: np.ndarray, nominal: np.ndarray, r
                        label=f"threshold ({kind})" if s > 0 else None)
         return
     rep = h[~nominal]
-    if rep.size:  # as the repetitions' residuals: one collection, an image in the PDF
+    if rep.size:  # the repetitions' middle 80 %, one band (sixty faint lines piled up and hid the residuals)
+        with np.errstate(invalid="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # (a sample no run has a threshold at: NaN)
+            low, high = np.nanpercentile(rep, [10.0, 90.0], axis=0)
         for s in signs:
-            segments = np.stack([np.broadcast_to(t, rep.shape), s * rep], axis=-1)
-            ax.add_collection(LineCollection(segments, colors=THRESHOLD_COLOUR, linewidths=0.5, alpha=0.25,
-                                             rasterized=True,
-                                             label=f"threshold ({kind}), repetitions" if s > 0 else None))
-        ax.autoscale_view()
+            ax.fill_between(t, s * low, s * high, color=THRESHOLD_COLOUR, alpha=0.18, lw=0, rasterized=True,
+                            label=f"threshold ({kind}), repetitions' 10-90 %" if s > 0 else None)
     if nominal.any():
         for s in signs:
             ax.plot(t, s * h[nominal][0], color=THRESHOLD_COLOUR, ls="--", lw=1.2,
                     label=f"threshold ({kind}), nominal run" if s > 0 else None)
+
+
+#: a CUSUM statistic reaching further than this many times its bound is drawn on a symmetric log scale, linear up
+#: to the bound: the crossing and the statistic's growth are both seen
+SYMLOG_RANGE = 20.0
+#: the share of a panel's residual samples its axis holds at least (the rest, and a threshold's peaks, clipped)
+AXIS_QUANTILE = 99.5
+
+
+def _scale_to_thresholds(ax, y: np.ndarray, applied: np.ndarray | None, nominal: np.ndarray, fixed,
+                         rule: str) -> None:
+    """The y axis of one residual's panel (``y`` (runs, T); the thresholds applied ``applied``, or a ``fixed``
+    one) scaled to what decides the alarms. An adaptive threshold's peaks (the local monitor's 100 deg on a
+    command step) and a few samples' excursions would flatten everything else: the axis holds
+    :data:`AXIS_QUANTILE` % of the residual's samples and 1.5 times the typical threshold, and says so where it
+    clips. A CUSUM statistic far beyond its bound gets a symmetric log scale, linear up to the bound."""
+    if applied is not None:
+        h = applied[nominal] if nominal.any() else applied
+    else:
+        h = np.atleast_1d(np.nan if fixed is None else fixed).astype(float)
+    h = np.abs(h[np.isfinite(h)])
+    h = h[h > 0]
+    v = np.abs(y[np.isfinite(y)])
+    if not h.size or not v.size:
+        return
+    typical, extent = float(np.median(h)), float(np.percentile(v, AXIS_QUANTILE))
+    if rule == "cusum" and extent > SYMLOG_RANGE * typical:
+        ax.set_yscale("symlog", linthresh=typical, linscale=1.0)
+        ax.text(0.995, 0.02, f"linear up to the bound {typical:.3g}, logarithmic beyond", transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=6, color="0.3")
+        return
+    limit = 1.15 * max(extent, 1.5 * typical)
+    if max(float(v.max()), float(h.max())) <= 1.2 * limit:
+        return
+    ax.set_ylim(-limit if (y[np.isfinite(y)] < 0).any() or rule == "adaptive" else -0.05 * limit, limit)
+    ax.text(0.995, 0.02, f"axis clipped at {limit:.3g}: {AXIS_QUANTILE:g} % of the samples, the threshold's peaks "
+            "beyond", transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.3")
 
 
 # -- detection time against fault size, robustness ---------------------------------------------------------
