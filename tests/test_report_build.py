@@ -364,12 +364,13 @@ def test_the_linear_figures_of_a_state_space_design_are_tabled(tmp_path):
 
     lin = {"condition": {"trim": "trim_x", "tas": 80.0, "altitude": 300.0}, "residuals": ["r1", "r2"],
            "panels": ["ail_li", "rudder"], "panel_gain": [0.983, 2.37], "structure": [[1, 0], [1, 1]],
+           "steady_gain": [[0.98, 0.0], [-0.5, 2.0]],
            "decoupling": 4e-5, "sensitivity_condition": 0.415, "fault_to_noise_gap": 0.133}
     sc = scenario("free", 2, requirements=[requirement()])
     a = assess(write_results(tmp_path / "r.h5", [sc], [design("ss", linear=lin), design("py")]))
     header, rows = tables.linear_figures(a)
-    assert rows == [["ss", "trim_x (80 m/s, 300 m)", "ail_li 0.983, rudder 2.37", "r1: 1 0 / r2: 1 1", "4e-05",
-                     "0.415", "0.133"]]
+    assert rows == [["ss", "trim_x (80 m/s, 300 m)", "ail_li 0.983, rudder 2.37", "r1: 0.98 0 / r2: -0.5 2",
+                     "r1: 1 0 / r2: 1 1", "4e-05", "0.415", "0.133"]]
     page = lhtml.fromstring(build._html(a, [], ""))
     table = page.xpath("//table[@id='linear']")[0]
     assert [td.text_content() for td in table.xpath(".//tbody/tr/td")] == rows[0]
@@ -424,3 +425,16 @@ def test_a_threshold_s_peaks_do_not_flatten_the_residuals(tmp_path):
     b = assess(write_results(tmp_path / "c.h5", [sc2], [design("cu", evaluation="cusum")]))
     panel = figs.residuals(b, "s", "cu").axes[1]
     assert panel.get_yscale() == "symlog"
+
+
+def test_the_pdf_s_tables_break_no_name_and_no_number():
+    """An alarm class is not split mid-name in a narrow header, a long settings cell is cut after a whole value
+    with an ellipsis, and a table's first page is not called its continuation."""
+    from fes.report import build, tables
+
+    wrapped = build._wrap("first fault.act_ail_li+fault.act_ail_lo", 16)
+    assert "fault.act_ail_li+fault.act_ail_lo" in wrapped.split("\n")
+    settings = '{"a": [0.123456, 0.654321], "threshold": [0.00872664625997165, 0.01745329251994]}'
+    cut = tables._shortened(settings, 60)
+    assert len(cut) <= 60 and cut.endswith(", …") and settings.startswith(cut[:-3])
+    assert build._part(0, 1) == "" and build._part(0, 2) == " (1/2)" and build._part(1, 2) == " (continued 2/2)"

@@ -237,14 +237,14 @@ def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str
     pages = []
     for k, chunk in enumerate(chunks):
         fig = Figure(figsize=(11.69, 8.27), dpi=100)
-        fig.text(0.04, 0.95, title + (f" (continued {k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
-                 fontsize=14, weight="bold", va="top")
+        fig.text(0.04, 0.95, title + _part(k, len(chunks)), fontsize=14, weight="bold", va="top")
         if note:
             fig.text(0.04, 0.91, note, fontsize=8, va="top")
         ax = fig.add_axes((0.03, 0.05, 0.94, top - 0.05))
         ax.axis("off")
         if chunk:
             labels = [_wrap(h, 16) for h in header]
+            header_lines = max(v.count("\n") + 1 for v in labels)
             # each column as wide as its longest line (a long settings column, narrow ids)
             chars = [max(len(line) for v in col for line in v.split("\n")) + 2
                      for col in zip(labels, *(r for r, _ in chunk))]
@@ -254,9 +254,9 @@ def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str
             t.set_fontsize(7)
             t.scale(1, 1.5)
             for (r, _), cell in t.get_celld().items():  # (the table lays its rows out by their cells' heights)
-                if r == 0:
+                if r == 0:  # as tall as its most wrapped label
                     cell.set_facecolor("#f4f6f8")
-                    cell.set_height(cell.get_height() * 1.6)
+                    cell.set_height(cell.get_height() * (0.4 + 0.6 * max(2, header_lines)))
                 else:
                     cell.set_height(cell.get_height() * (0.4 + 0.6 * chunk[r - 1][1]))
         else:
@@ -265,10 +265,19 @@ def _table_pages(title: str, header: list[str], rows: list[list[str]], note: str
     return pages
 
 
+def _part(k: int, n: int) -> str:
+    """The title's page mark of page ``k`` of ``n``: none for one page, ``(1/3)``, then ``(continued 2/3)``."""
+    return "" if n == 1 else f" ({k + 1}/{n})" if k == 0 else f" (continued {k + 1}/{n})"
+
+
 def _wrap(text: str, width: int) -> str:
+    """``text`` in lines of ``width`` characters, a word longer than that on a line of its own, not broken (an
+    alarm class such as ``fault.act_ail_li`` split mid-name reads as two)."""
     import textwrap
 
-    return "\n".join(textwrap.wrap(text, width)) if len(text) > width else text
+    if len(text) <= width:
+        return text
+    return "\n".join(textwrap.wrap(text, max(width, max(map(len, text.split()), default=0)), break_long_words=False))
 
 
 def _text_pages(title: str, paragraphs: list[str], lines_per_page: int = 36) -> list[Figure]:
@@ -281,7 +290,7 @@ def _text_pages(title: str, paragraphs: list[str], lines_per_page: int = 36) -> 
     pages = []
     for k, chunk in enumerate(chunks):
         fig = Figure(figsize=(11.69, 8.27), dpi=100)
-        fig.text(0.06, 0.92, title + (f" (continued {k + 1}/{len(chunks)})" if len(chunks) > 1 else ""),
+        fig.text(0.06, 0.92, title + _part(k, len(chunks)),
                  fontsize=18, weight="bold", va="top")
         fig.text(0.06, 0.85, "\n".join(chunk), fontsize=10, va="top", linespacing=1.5)
         pages.append(fig)

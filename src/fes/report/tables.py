@@ -221,13 +221,14 @@ def design_descriptions(a: Assessment) -> list[dict]:
                     "alarms": ", ".join(d["alarm_names"]), "residuals": ", ".join(d["residual_names"]),
                     "estimates": ", ".join(d["estimate_names"] or []) or "none",
                     "sample_time": fmt(d["sample_time_s"]), "closed_loop": d["closed_loop"],
-                    "settings": json.dumps(settings, sort_keys=True)[:300] if settings else "not recorded"})
+                    "settings": _shortened(json.dumps(settings, sort_keys=True), 300) if settings else "not recorded"})
     return out
 
 
 LINEAR_NOTE = ("Varga's linear figures of the designs given as state-space filters, on the global filters' lateral "
                "design model (fes designs linear): each panel's fault gain ||R_f,j|| (H-infinity norm, per rad of "
-               "a deviation of the panel from its servo model), the structure matrix (1 where a residual responds), "
+               "a deviation of the panel from its servo model; the steady-state gains per residual, in the panels' order), "
+               "the structure matrix (1 where a residual responds), "
                "the decoupling from the commands ||R_d|| / max ||R_f,j|| (0: blind to them), the fault sensitivity "
                "condition min / max ||R_f,j|| and the fault-to-noise gap min ||R_f,j|| / ||R_w|| (the gusts in SI "
                "units). A linear property of the filter at one flight condition, no flight's result.")
@@ -237,22 +238,31 @@ def linear_figures(a: Assessment) -> tuple[list[str], list[list[str]]]:
     """The designs' linear figures (:mod:`fes.fdd.linear_figures`, recorded by the campaign) as text rows; no
     rows where no design has a state-space filter."""
     rows = []
-    header = ["design", "design point", "fault gain per panel", "structure", "decoupling", "sensitivity condition",
-              "fault-to-noise gap"]
+    header = ["design", "design point", "fault gain per panel", "steady-state gain", "structure", "decoupling",
+              "sensitivity condition", "fault-to-noise gap"]
     for d in a.document["designs"]:
         lin = d.get("linear")
         if not lin:
             continue
         if "not_computed" in lin:
-            rows.append([d["id"], "", f"not computed: {lin['not_computed']}", "", "", "", ""])
+            rows.append([d["id"], "", f"not computed: {lin['not_computed']}", "", "", "", "", ""])
             continue
         c = lin.get("condition", {})
         point = f"{c.get('trim', '?')} ({fmt(c.get('tas'))} m/s, {fmt(c.get('altitude'))} m)"
         gains = ", ".join(f"{p} {fmt(g)}" for p, g in zip(lin["panels"], lin["panel_gain"]))
         structure = " / ".join(f"{r}: {' '.join(map(str, s))}" for r, s in zip(lin["residuals"], lin["structure"]))
-        rows.append([d["id"], point, gains, structure, fmt(lin["decoupling"]), fmt(lin["sensitivity_condition"]),
-                     fmt(lin["fault_to_noise_gap"])])
+        steady = " / ".join(f"{r}: {' '.join(fmt(g) for g in s)}" for r, s in zip(lin["residuals"], lin["steady_gain"]))
+        rows.append([d["id"], point, gains, steady, structure, fmt(lin["decoupling"]),
+                     fmt(lin["sensitivity_condition"]), fmt(lin["fault_to_noise_gap"])])
     return header, rows
+
+
+def _shortened(text: str, limit: int) -> str:
+    """``text`` of at most ``limit`` characters, cut after a whole item (a comma) with an ellipsis."""
+    if len(text) <= limit:
+        return text
+    cut = text.rfind(", ", 0, limit - 2)
+    return text[:cut if cut > 0 else limit - 2] + ", …"
 
 
 def matrix_by_design(a: Assessment) -> list[tuple[str, list[tuple[str, dict]]]]:
