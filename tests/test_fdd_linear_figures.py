@@ -1,12 +1,14 @@
 """Varga's linear figures of a state-space filter on the design model (fes.fdd.linear_figures, fes designs linear)."""
 
 import json
+import re
 import shutil
 
 import numpy as np
 import pytest
 
 from fes.cli import main
+from fes.errors import UsageError
 from fes.fdd.linear_figures import linear_figures
 from fes.fdd.reference.hinf import shipped_filter_path
 from fes.fdd.reference.lateral import COMMANDS, GUSTS, MEASUREMENTS, PANELS, SERVOS, load_model, shipped_model_path
@@ -152,3 +154,44 @@ def test_a_campaign_records_the_figures_of_the_designs_that_have_a_filter(model)
                                              inputs=["sen_q.measured"], source="other.npz")
 
     assert "the design model gives no signal 'sen_q.measured'" in design_figures(Other())["not_computed"]
+
+
+@pytest.mark.parametrize("A, dt, where", [
+    (np.array([[0.5]]), 0.0, "s = 0.5"),
+    (np.array([[0.0]]), 0.0, "s = 0"),  # an integrator: no finite gain either
+    (np.array([[1.2]]), 0.02, "|z| = 1.2"),
+])
+def test_an_unstable_filter_is_refused(model, A, dt, where):
+    """python-control's norm of an unstable system is its L-infinity norm, finite and misleading."""
+    filt = StateSpaceFilter(A, np.eye(1, 10), np.ones((1, 1)), np.zeros((1, 10)), dt=dt,
+                            inputs=list(MEASUREMENTS) + POSITION_INPUTS, source="f.npz")
+    with pytest.raises(UsageError, match=f"pole at .*{re.escape(where)}.*stable filters"):
+        linear_figures(filt, model)
+
+
+def test_what_the_figures_cannot_take_is_refused(model, capsys):
+    inputs = list(MEASUREMENTS) + POSITION_INPUTS
+    with pytest.raises(UsageError, match="1 outputs but 2 residual names"):
+        linear_figures(StateSpaceFilter(np.zeros((0, 0)), np.zeros((0, 10)), np.zeros((1, 0)), np.ones((1, 10)),
+                                        inputs=inputs, residuals=["a", "b"], source="f.npz"), model)
+    with pytest.raises(UsageError, match="D has complex entries"):
+        StateSpaceFilter(np.zeros((0, 0)), np.zeros((0, 10)), np.zeros((1, 0)), np.ones((1, 10)) * 1j, inputs=inputs)
+    assert main(["designs", "linear", "hinf_global", "--trim", "trim_rcam_turn"]) == 2
+    assert "is a turn (1.5 deg/s)" in capsys.readouterr().err
+    assert main(["designs", "linear", "hinf_global", "--trim", "act_rud"]) == 2
+    assert "not an initial.trim" in capsys.readouterr().err
+
+
+def test_a_design_record_of_another_type_and_strict_json(capsys, tmp_path):
+    """The shipped hinf_global_pl record (fdd.design) is read by its design; a filter blind to every fault has no
+    gap, written null (JSON has no NaN)."""
+    assert main(["designs", "linear", "hinf_global_pl", "--json"]) == 0
+    (fig,) = json.loads(capsys.readouterr().out)
+    assert fig["design"] == "hinf_global_pl" and fig["structure"] == [[1] * len(PANELS)]
+    path = save_statespace(tmp_path / "blind.npz", A=np.zeros((0, 0)), B=np.zeros((0, 10)), C=np.zeros((1, 0)),
+                           D=np.zeros((1, 10)), dt=0.0, inputs=list(MEASUREMENTS) + POSITION_INPUTS)
+    assert main(["designs", "linear", str(path), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "NaN" not in text and "Infinity" not in text
+    (fig,) = json.loads(text)
+    assert fig["fault_to_noise_gap"] is None and fig["structure"] == [[0] * len(PANELS)]

@@ -41,7 +41,7 @@ def register(sub) -> None:
                    "shipped design model, at trim_rcam_design)")
     q.add_argument("--tolerance", type=float, default=None, metavar="FRACTION",
                    help="a residual responds to a fault whose gain is over this fraction of the largest (default "
-                   "1e-4)")
+                   "1e-4); the sensitivity condition and the gap are over the panels some residual responds to")
     q.add_argument("--json", action="store_true", help="print JSON")
     q.set_defaults(func=_linear)
     p.set_defaults(func=lambda args: _list(args) if args.designs_command is None else 0, json=False)
@@ -175,30 +175,33 @@ def _linear(args) -> int:
 
 def _statespace_filter(args):
     """The linear filter FILTER names (a file, an fdd.statespace record, a design that has one) and its name."""
-    from .statespace import StateSpaceDesignBlock, load_statespace
+    from .api import DesignBlock
+    from .statespace import load_statespace
 
     spec = args.design
     path = Path(spec)
     if path.suffix.lower() in (".npz", ".mat"):
         return load_statespace(path), path.name
     db = _database(args.db) if args.db is not None or ":" not in spec else None
-    if db is not None:
-        if spec in db and db[spec].type == StateSpaceDesignBlock.type_name:
-            from types import SimpleNamespace
+    if db is not None and spec in db:  # a design record (fdd.statespace, fdd.design, ...): the design it makes
+        from types import SimpleNamespace
 
-            from ..errors import AssemblyError
-            from ..graph.block import Params
+        from ..errors import AssemblyError
+        from ..graph.block import Params, block_class
 
-            rec = db[spec]
-            params = Params({k: p.value for k, p in rec.parameters.items()})
-            try:
-                design = StateSpaceDesignBlock.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
-            except AssemblyError as exc:
-                raise UsageError("; ".join(p.message for p in exc.problems)) from None
-            return design.statespace_filter, spec
-    from .registry import design_from_spec
+        rec = db[spec]
+        cls = block_class(rec.type)
+        if cls is None or not issubclass(cls, DesignBlock):
+            raise UsageError(f"{spec!r} is a {rec.type} record, not a design record")
+        params = Params({k: p.value for k, p in rec.parameters.items()})
+        try:
+            d = cls.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+        except AssemblyError as exc:
+            raise UsageError("; ".join(p.message for p in exc.problems)) from None
+    else:
+        from .registry import design_from_spec
 
-    d = design_from_spec(spec, base_dir=Path.cwd())
+        d = design_from_spec(spec, base_dir=Path.cwd())
     try:
         filt = getattr(d, "statespace_filter", None)
     finally:

@@ -63,11 +63,20 @@ class LinearFigures:
     tolerance: float
 
     def as_dict(self) -> dict:
+        """JSON-ready: arrays as lists, a figure that is not a number (NaN) as None."""
         d = asdict(self)
         for k in ("fault_gain", "steady_gain", "structure", "panel_gain"):
             d[k] = np.asarray(d[k]).tolist()
         d["structure"] = [[int(v) for v in row] for row in d["structure"]]
-        return d
+        return _finite(d)
+
+
+def _finite(v):
+    if isinstance(v, dict):
+        return {k: _finite(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_finite(x) for x in v]
+    return None if isinstance(v, float) and not np.isfinite(v) else v
 
 
 def linear_figures(filt: StateSpaceFilter, model: LateralModel, tolerance: float = TOLERANCE) -> LinearFigures:
@@ -79,7 +88,11 @@ def linear_figures(filt: StateSpaceFilter, model: LateralModel, tolerance: float
     inputs = list(filt.inputs)
     if len(inputs) != filt.n_inputs:
         raise UsageError(f"{filt.source}: the filter has {filt.n_inputs} inputs but {len(inputs)} input names")
+    if filt.residuals and len(filt.residuals) != filt.n_outputs:
+        raise UsageError(f"{filt.source}: the filter has {filt.n_outputs} outputs but {len(filt.residuals)} "
+                         "residual names")
     reads = _what_it_reads(inputs, filt.source)
+    _refuse_unstable(filt)
     Q = control.ss(filt.A, filt.B, filt.C, filt.D, *(() if filt.dt == 0 else (filt.dt,)))
     fault_gain = np.zeros((filt.n_outputs, len(PANELS)))
     steady = np.zeros_like(fault_gain)
@@ -96,13 +109,13 @@ def linear_figures(filt: StateSpaceFilter, model: LateralModel, tolerance: float
     largest = float(fault_gain.max(initial=0.0))
     structure = (fault_gain > tolerance * largest).astype(int) if largest > 0 else np.zeros_like(fault_gain, int)
     seen = column[structure.any(axis=0)]
-    weakest = float(seen.min()) if seen.size else 0.0
+    weakest = float(seen.min()) if seen.size else 0.0  # (a filter blind to every fault: no gap)
     return LinearFigures(
         residuals=list(filt.residuals) or [f"r{i + 1}" for i in range(filt.n_outputs)], panels=list(PANELS),
         fault_gain=fault_gain, steady_gain=steady, structure=structure, panel_gain=column,
         decoupling=command_gain / float(column.max()) if largest > 0 else float("inf"),
         sensitivity_condition=weakest / float(column.max()) if seen.size else 0.0,
-        fault_to_noise_gap=weakest / noise_gain if noise_gain > 0 else float("inf"),
+        fault_to_noise_gap=weakest / noise_gain if noise_gain > 0 else float("inf") if weakest > 0 else float("nan"),
         noise_gain=noise_gain, command_gain=command_gain, reads=reads, sample_time=float(filt.dt),
         tolerance=tolerance,
     )
@@ -122,6 +135,20 @@ def design_figures(design) -> dict | None:
         return {"condition": model.condition, **linear_figures(filt, model).as_dict()}
     except UsageError as exc:
         return {"not_computed": exc.message}
+
+
+def _refuse_unstable(filt: StateSpaceFilter) -> None:
+    """The H-infinity norms are of stable systems (python-control's of an unstable one is its L-infinity norm, a
+    finite and misleading figure): a filter with a pole on or beyond the stability boundary is refused."""
+    if not filt.n_states:
+        return
+    poles = np.linalg.eigvals(filt.A)
+    margin = -poles.real if filt.dt == 0 else 1.0 - np.abs(poles)
+    worst = int(np.argmin(margin))
+    if margin[worst] <= 1e-9:
+        where = f"s = {poles[worst]:.4g}" if filt.dt == 0 else f"z = {poles[worst]:.4g} (|z| = {abs(poles[worst]):.4g})"
+        raise UsageError(f"{filt.source}: the filter has a pole at {where}, on or beyond the stability boundary: its "
+                         "gains are not finite, and the linear figures are for stable filters")
 
 
 def _what_it_reads(inputs: list[str], source: str) -> str:

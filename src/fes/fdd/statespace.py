@@ -16,7 +16,7 @@ Formats: ``.npz`` (``numpy.savez``, read without pickles), MATLAB ``.mat`` v5/v7
 ``scipy.io``) and v7.3 (``save -v7.3``, HDF5, read by ``h5py``). In MATLAB, from an ``ss`` object ``F``::
 
     A = F.A; B = F.B; C = F.C; D = F.D; Ts = F.Ts;
-    inputs = {'sen_beta.y', 'sen_p.y', 'fcl.ail_li_cmd'};
+    inputs = {'sen_beta.measured', 'sen_p.measured', 'fcl.ail_li_cmd'};
     save('filter.mat', 'A', 'B', 'C', 'D', 'Ts', 'inputs')
 
 A ``fdd.statespace`` record points at the file and sets how residuals become alarms (see
@@ -59,6 +59,8 @@ class StateSpaceFilter:
 
     def __post_init__(self):
         for k in "ABCD":
+            if np.iscomplexobj(getattr(self, k)):  # (numpy would drop the imaginary parts with a warning)
+                raise UsageError(f"{self.source}: {k} has complex entries; a filter's matrices are real")
             try:
                 v = np.asarray(getattr(self, k), dtype=float)
             except (TypeError, ValueError):

@@ -166,6 +166,11 @@ def lateral_model(db, trim: str = "trim_rcam_design", heading: bool = False) -> 
     if trim not in db:
         raise UsageError(f"no initial condition {trim!r} in the database")
     rec = db[trim]
+    if rec.type != "initial.trim":
+        raise UsageError(f"{trim!r} is a {rec.type} record, not an initial.trim")
+    if float(rec.get("turn_rate", 0.0) or 0.0) != 0.0:
+        raise UsageError(f"initial condition {trim!r} is a turn ({np.degrees(float(rec['turn_rate'])):g} deg/s): the "
+                         "design model is the lateral motion about wings-level flight")
     links = rec.role_links("aircraft")
     if not links or links[0].to not in db:
         raise UsageError(f"initial condition {trim!r} links no aircraft record")
