@@ -371,11 +371,25 @@ def test_cli_a_step_that_raises_is_told_with_its_call_time_and_line(isolate, tmp
     assert "SKIP  determinism        not run: steps and outputs failed" in out
 
 
+def test_cli_a_design_whose_constructor_hangs_fails_after_the_timeout(tmp_path, capsys):
+    """Its import and construction are bounded too (in process): exit 1, the design's failure, in seconds."""
+    import time
+
+    (tmp_path / "slow.py").write_text(MONITOR.format(fault="pass").replace(
+        "    def reset(", "    def __init__(self):\n        time.sleep(30)\n\n    def reset("))
+    t0 = time.monotonic()
+    code = main(["check-design", f"{tmp_path / 'slow.py'}:Monitor", *db_args(), "--timeout", "1"])
+    err = capsys.readouterr().err
+    assert code == 1 and time.monotonic() - t0 < 10
+    assert "importing and making it did not return within 1 s (--timeout)" in err, err
+
+
 @pytest.mark.parametrize("value, message", [
-    ("0", "--timeout must be a positive number of seconds, got 0"),
-    ("-1", "--timeout must be a positive number of seconds, got -1"),
-    ("nan", "--timeout must be a positive number of seconds, got nan"),
-    ("inf", "--timeout must be a positive number of seconds, got inf"),
+    ("0", "--timeout must be a positive number of seconds up to 86400, got 0"),
+    ("-1", "--timeout must be a positive number of seconds up to 86400, got -1"),
+    ("nan", "--timeout must be a positive number of seconds up to 86400, got nan"),
+    ("inf", "--timeout must be a positive number of seconds up to 86400, got inf"),
+    ("1e300", "--timeout must be a positive number of seconds up to 86400, got 1e+300"),
     ("soon", "argument --timeout: invalid float value: 'soon'"),
 ])
 def test_cli_a_bad_timeout_is_a_usage_error(value, message, capsys):

@@ -215,6 +215,10 @@ def _statespace_filter(args):
 # -- check-design ---------------------------------------------------------------------------------------------------
 
 
+#: the longest --timeout (s), a day: the POSIX timer and the worker's wait take no more
+MAX_TIMEOUT = 86400.0
+
+
 def _check(args) -> int:
     from ..graph.assemble import MAX_SEED
     from .conformance import alarm_vocabulary, base_steps, check_design, parse_set, traces_from_simulation
@@ -229,19 +233,29 @@ def _check(args) -> int:
         from .isolation import CALL_TIMEOUT
 
         args.timeout = CALL_TIMEOUT
-    elif not (math.isfinite(args.timeout) and args.timeout > 0):
-        raise UsageError(f"--timeout must be a positive number of seconds, got {args.timeout:g}")
+    elif not (math.isfinite(args.timeout) and 0 < args.timeout <= MAX_TIMEOUT):
+        raise UsageError(f"--timeout must be a positive number of seconds up to {MAX_TIMEOUT:g}, got {args.timeout:g}")
     import_plugins(args.plugin)
     db = _database(args.db)
-    subject, record = _subject(args, db)
+    from .api import declaration_problems
+    from .conformance import CallTimeout, CallTimer
+
+    timer = CallTimer(args.timeout, active=not args.isolate)
+    try:  # a design's import and constructor are its code too: bounded as its calls are (in process)
+        with timer, timer.call():
+            subject, record = _subject(args, db)
+            probe = subject.make()
+    except (CallTimeout, UsageError):
+        if not timer.expired:  # (the registry reports a constructor's exception as a UsageError)
+            raise
+        print(f"fes check-design: design {args.design!r}: importing and making it did not return within "
+              f"{args.timeout:g} s (--timeout)", file=sys.stderr)
+        return 1
     if db is not None:
         words, targets = alarm_vocabulary(db)
         subject = dataclasses.replace(subject, alarm_words=words, alarm_targets=targets, base_steps=base_steps(db))
     traces = None
     failures = None
-    from .api import declaration_problems
-
-    probe = subject.make()
     try:
         numeric = set() if record is None else {n for n, ps in db.types[record.type].parameters.items()
                                                   if ps.kind != "text"}  # (not a record's authors, file, ...)

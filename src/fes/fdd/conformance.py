@@ -273,6 +273,7 @@ class CallTimer:
 
     def __init__(self, limit: float, active: bool = True):
         self.limit = float(limit)
+        self.expired = False
         self.active = active and hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
 
     def __enter__(self) -> "CallTimer":
@@ -292,6 +293,7 @@ class CallTimer:
             signal.setitimer(signal.ITIMER_REAL, max(delay - (_time.monotonic() - since), 1e-6), interval)
 
     def _expire(self, signum, frame):
+        self.expired = True  # (what the call raises may be turned into another error on its way out)
         raise CallTimeout(f"did not return within {self.limit:g} s")
 
     @contextmanager
@@ -654,7 +656,7 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
     ts = float(design.sample_time)
     detail = (f"{per_batch * 1e6:.1f} us per step for {n} runs ({per_run * 1e6:.2f} us per run and step), "
               + (f"{single * 1e6:.1f} us for 1 run; " if single_times else "")
-              + f"{ts / per_run:,.0f}x real time per run")
+              + f"{ts / per_run:,.3g}x real time per run")
     report.add("time per step", FAIL if per_run > ts else PASS,
                detail + (": slower than real time" if per_run > ts else ""))
 
