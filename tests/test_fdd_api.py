@@ -344,7 +344,8 @@ def test_declared_bounds_are_checked_with_the_declarations():
 
     assert problems(window=Setting(-1.0, "s", minimum=0)).endswith(
         "setting 'window': its default must be >= 0 s, got -1 s")
-    assert "minimum (1) must be less than maximum (0)" in problems(k=Setting(None, minimum=1, maximum=0))
+    assert "minimum (1) must not exceed maximum (0)" in problems(k=Setting(None, minimum=1, maximum=0))
+    assert not problems(k=Setting(2.0, minimum=2, maximum=2))  # (inclusive: a fixed value)
     assert "positive, yet its maximum is 0" in problems(k=Setting(None, positive=True, maximum=0))
     assert "minimum must be a finite number in s or None, got '0'" in problems(k=Setting(1.0, "s", minimum="0"))
 
@@ -404,6 +405,42 @@ def test_validate_names_the_line_of_a_design_record_out_of_bounds(tmp_path, caps
     assert f"{tuned}:12:9: design record 'd_spread': setting 'threshold' of design 'tracking_monitor' must be " \
            ">= 0, but its normal uncertainty draws from [-inf, inf] (use truncnormal" in err
     assert "d_drawn_above_zero" not in err and "fes validate: 2 problems" in err
+
+
+def test_validate_refuses_a_catalogue_type_whose_dimension_is_not_its_design_s(tmp_path, capsys):
+    """A type declaring the TrackingMonitor's confirmation time an angle: validate says so at the record's line,
+    and no bound is checked across dimensions (0.1 rad is no time of 5.7 s)."""
+    from fdd_support import CATALOGUE, DESIGNS, FIXTURE
+
+    from fes.cli import main
+
+    path = tmp_path / "odd.xml"
+    path.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <catalogue>
+    <type name="fdd.design.odd_monitor">
+      <parameter name="plugin" kind="text" default="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="confirmation_time" dimension="angle" default="0.1"/>
+      <input name="in*"/>
+      <output name="residuals" shape="n_res" feedthrough="in*"/>
+      <output name="alarms" shape="n_alarm" feedthrough="in*"/>
+      <output name="failed" feedthrough="in*"/>
+      <role name="bus"/>
+    </type>
+  </catalogue>
+  <table name="odd">
+    <record id="d_odd" type="fdd.design.odd_monitor">
+      <parameter name="confirmation_time" value="-0.1" unit="rad"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    assert main(["validate", str(CATALOGUE), str(FIXTURE), str(path)]) == 2
+    err = capsys.readouterr().err
+    assert (f"{path}:16:7: design record 'd_odd': setting 'confirmation_time' is given in rad (angle); design "
+            "'tracking_monitor' expects time (s)") in err, err
+    assert "must be >= 0" not in err
 
 
 def test_bus_record_checks_every_column():

@@ -466,8 +466,8 @@ def _bounds_problems(s: Setting) -> list[str]:
             return [f"{name} must be a finite number in {s.unit} or None, got {v!r}"]
     if not isinstance(s.positive, (bool, np.bool_)):
         return [f"positive must be True or False, got {s.positive!r}"]
-    if s.minimum is not None and s.maximum is not None and not s.minimum < s.maximum:
-        return [f"minimum ({s.minimum:g}) must be less than maximum ({s.maximum:g})"]
+    if s.minimum is not None and s.maximum is not None and s.minimum > s.maximum:
+        return [f"minimum ({s.minimum:g}) must not exceed maximum ({s.maximum:g})"]
     if s.positive and s.maximum is not None and not s.maximum > 0:
         return [f"positive, yet its maximum is {s.maximum:g}"]
     problem = None if s.default is None else s.check(s.si)
@@ -484,7 +484,13 @@ def record_setting_problems(record, design: Design, skip=()) -> list[Problem]:
         spec = design.settings.get(name)
         if name in skip or p.is_text or not isinstance(spec, Setting):
             continue
-        shown = p.unit if p.unit in UNITS and UNITS[p.unit].dimension == spec.dimension else None
+        given = UNITS[p.unit].dimension if p.unit in UNITS else None
+        if given is not None and given != spec.dimension and not (given == "dimensionless" and not p.unit):
+            # (a catalogue type and its design that disagree: the value would be read in the wrong unit)
+            out.append(Problem(p.location, f"design record {record.id!r}: setting {name!r} is given in {p.unit} "
+                               f"({given}); design {design.name!r} expects {spec.dimension} ({spec.unit})", "unit"))
+            continue
+        shown = p.unit if given == spec.dimension else None
         problem = spec.check(p.value, shown)
         where = p.location
         if problem is None and p.uncertainty is not None:
