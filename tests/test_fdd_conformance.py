@@ -146,6 +146,8 @@ def test_cli_set_overrides_and_is_checked(capsys):
     ("threshold=nan", "--set threshold=nan: setting 'threshold' of design 'tracking_monitor' must be a finite "
                       "number >= 0, got nan"),
     ("confirmation_time=infs", "must be a finite number >= 0 s, got inf"),
+    ("threshold=0.1 0.2", "--set threshold=0.1 0.2: setting 'threshold' of design 'tracking_monitor' takes 1 "
+                          "value(s) (shape scalar), got 2"),
 ])
 def test_cli_set_out_of_bounds_or_not_finite_is_refused_with_exit_2(given, message, capsys):
     code = main(["check-design", f"{DESIGNS}:TrackingMonitor", *db_args(), "--duration", "1", "--set", given])

@@ -315,6 +315,10 @@ def _check_set(items, design, record_parameters=frozenset()) -> None:
         if dim != spec.dimension and np.isfinite(values[name]).all():  # (a NaN has no dimension to compare)
             raise UsageError(f"--set {name}: design {design.name!r} declares it in {spec.unit} ({spec.dimension}); "
                              f"the value given is {dim}")
+        v = np.asarray(values[name], dtype=float)
+        if readable and v.size != 1 and v.shape != tuple(spec.shape):  # (one value sets every element)
+            raise UsageError(f"--set {given[name]}: setting {name!r} of design {design.name!r} takes "
+                             f"{int(np.prod(spec.shape))} value(s) (shape {spec.shape or 'scalar'}), got {v.size}")
         problem = spec.check(values[name]) if readable else None
         if problem:
             raise UsageError(f"--set {given[name]}: setting {name!r} of design {design.name!r} {problem}")
