@@ -407,6 +407,32 @@ def test_validate_names_the_line_of_a_design_record_out_of_bounds(tmp_path, caps
     assert "d_drawn_above_zero" not in err and "fes validate: 2 problems" in err
 
 
+def test_validate_refuses_a_state_space_record_of_more_thresholds_than_residuals(tmp_path, capsys):
+    """The record type takes a threshold per residual (shape n_res): the filter's one residual is its design's
+    shape, which the record's two thresholds do not fit."""
+    from fes.cli import main
+    from fes.db import shipped_database_dir
+    from fes.fdd.statespace import save_statespace
+
+    save_statespace(tmp_path / "f.npz", A=np.zeros((0, 0)), B=np.zeros((0, 1)), C=np.zeros((1, 0)),
+                    D=np.ones((1, 1)), dt=0.02, inputs=["fcl.ail_li_cmd"])
+    path = tmp_path / "two.xml"
+    path.write_text("""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="two">
+    <record id="ss_two" type="fdd.statespace">
+      <parameter name="file" value="f.npz"/>
+      <parameter name="threshold" value="0.01 0.02"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    assert main(["validate", str(shipped_database_dir()), str(path)]) == 2
+    err = capsys.readouterr().err
+    assert (f"{path}:6:7: design record 'ss_two': setting 'threshold' of design 'ss_two' takes 1 value(s) (shape "
+            "(1,)), the record gives 2") in err, err
+
+
 def test_validate_refuses_a_catalogue_type_whose_dimension_is_not_its_design_s(tmp_path, capsys):
     """A type declaring the TrackingMonitor's confirmation time an angle: validate says so at the record's line,
     and no bound is checked across dimensions (0.1 rad is no time of 5.7 s)."""

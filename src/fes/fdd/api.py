@@ -491,6 +491,13 @@ def record_setting_problems(record, design: Design, skip=()) -> list[Problem]:
                                f"({given}); design {design.name!r} expects {spec.dimension} ({spec.unit})", "unit"))
             continue
         shown = p.unit if given == spec.dimension else None
+        v = np.asarray(p.value, dtype=float)
+        # (one value sets every element; a catalogue default sized by the record follows what the record gives)
+        if v.size != 1 and v.size != int(np.prod(spec.shape)) and p.origin != "default":
+            out.append(Problem(p.location, f"design record {record.id!r}: setting {name!r} of design "
+                               f"{design.name!r} takes {int(np.prod(spec.shape))} value(s) (shape "
+                               f"{spec.shape or 'scalar'}), the record gives {v.size}", "shape"))
+            continue
         problem = spec.check(p.value, shown)
         where = p.location
         if problem is None and p.uncertainty is not None:
