@@ -373,6 +373,20 @@ def test_cli_a_step_that_raises_is_told_with_its_call_time_and_line(isolate, tmp
     assert "SKIP  determinism        not run: steps and outputs failed" in out
 
 
+def test_cli_a_design_far_slower_than_real_time_is_stopped_early(tmp_path, capsys):
+    """0.15 s a step for 2 runs at a 0.02 s sample time: the suite would take some 8 minutes to fail its time
+    per step; it stops after the first few steps, saying why."""
+    import time
+
+    spec = monitor(tmp_path, "time.sleep(0.15)")
+    t0 = time.monotonic()
+    code = main(["check-design", spec, *db_args(), "--runs", "2"])
+    out = capsys.readouterr().out
+    assert code == 1 and time.monotonic() - t0 < 20, out
+    assert "FAIL  steps and outputs  step call 5 (t = 0.08 s): 0.15 s a step for 2 runs" in out, out
+    assert "slower than real time, and the suite would take some 8 min; stopped" in out, out
+
+
 def test_cli_a_design_whose_constructor_hangs_fails_after_the_timeout(tmp_path, capsys):
     """Its import and construction are bounded too (in process): exit 1, the design's failure, in seconds."""
     import time

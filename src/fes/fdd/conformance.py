@@ -541,6 +541,9 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
                 return failure
             if timed is not None:
                 timed.append(seconds)
+                slow = _too_slow(timed, len(rows), T, float(design.sample_time))
+                if slow:
+                    return f"{what}: {slow}"
             res, alarms, est, bad, problem = check_outputs(out, len(rows), n_res, n_alarm, n_est)
             if res is None:
                 return f"{what}: {problem[1]}"
@@ -659,6 +662,29 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
               + f"{ts / per_run:,.3g}x real time per run")
     report.add("time per step", FAIL if per_run > ts else PASS,
                detail + (": slower than real time" if per_run > ts else ""))
+
+
+#: steps of the first pass timed before the suite may be stopped for a design too slow to check
+SLOW_AFTER_STEPS = 5
+#: the longest (s) the whole suite may be expected to take for a design slower than real time (it fails the
+#: time per step anyway): past it, the suite stops early rather than for tens of minutes
+SLOW_SUITE_BUDGET = 300.0
+#: passes over the inputs the suite makes (the first, determinism, batch invariance, one run alone, the engine)
+_PASSES = 6
+
+
+def _too_slow(timed: list[float], n_runs: int, n_steps: int, sample_time: float) -> str:
+    """Why the suite stops now (the first pass's steps so far in ``timed``, s each): slower than real time per run
+    and expected to take more than :data:`SLOW_SUITE_BUDGET`; "" otherwise."""
+    if len(timed) < SLOW_AFTER_STEPS:
+        return ""
+    per_step = float(np.median(timed))
+    expected = per_step * n_steps * _PASSES
+    if per_step / n_runs <= sample_time or expected <= SLOW_SUITE_BUDGET:
+        return ""
+    return (f"{per_step:.3g} s a step for {n_runs} runs, {sample_time * n_runs / per_step:.3g}x real time per run: "
+            f"slower than real time, and the suite would take some {expected / 60:.0f} min; stopped (fewer "
+            "--runs or a shorter --duration checks the rest)")
 
 
 def _n(k: int, one: str, many: str | None = None) -> str:
