@@ -396,15 +396,19 @@ def test_validate_names_the_line_of_a_design_record_out_of_bounds(tmp_path, caps
   </table>
 </fesdb>
 """)
-    assert main(["validate", str(CATALOGUE), str(FIXTURE)]) == 0
-    capsys.readouterr()
+    # the fixture's own two records that read what their bus does not give (the assembly's tests of them)
+    assert main(["validate", str(CATALOGUE), str(FIXTURE)]) == 2
+    err = capsys.readouterr().err
+    assert "(record 'd_hidden') reads 'hidden.y', which bus 'bus_fixture'" in err and "marks unreadable" in err
+    assert "(record 'd_missing') reads 'nowhere.y', which is not on bus 'bus_fixture'" in err
+    assert "fes validate: 2 problems" in err
     assert main(["validate", str(CATALOGUE), str(FIXTURE), str(tuned)]) == 2
     err = capsys.readouterr().err
     assert f"{tuned}:6:7: design record 'd_negative': setting 'confirmation_time' of design 'tracking_monitor' " \
            "must be >= 0 s, got -60 ms" in err
     assert f"{tuned}:12:9: design record 'd_spread': setting 'threshold' of design 'tracking_monitor' must be " \
            ">= 0, but its normal uncertainty draws from [-inf, inf] (use truncnormal" in err
-    assert "d_drawn_above_zero" not in err and "fes validate: 2 problems" in err
+    assert "d_drawn_above_zero" not in err and "fes validate: 4 problems" in err
 
 
 def test_validate_refuses_a_state_space_record_of_more_thresholds_than_residuals(tmp_path, capsys):

@@ -532,18 +532,23 @@ def _draws_problem(spec: Setting, unc, unit: str | None) -> str | None:
 
 
 def setting_problems(db) -> list[Problem]:
-    """What ``fes validate`` finds wrong with the settings of the database's design records: those out of their
-    designs' bounds (:func:`record_setting_problems`). A design that cannot be made is the assembly's to report
-    (and, for a state-space design's filter file, :func:`fes.fdd.statespace.record_problems`)."""
+    """What ``fes validate`` finds wrong with the database's design records against their designs: settings out
+    of their designs' bounds (:func:`record_setting_problems`), and inputs that the bus the record links does not
+    carry or marks unreadable. A design that cannot be made is the assembly's to report (and, for a state-space
+    design's filter file, :func:`fes.fdd.statespace.record_problems`)."""
     from types import SimpleNamespace
 
     from ..graph.block import Params, block_class
+    from .bus import BUS_TYPE, Bus
 
     out = []
     for rec in db.records.values():
         cls = block_class(rec.type)
-        if cls is None or not issubclass(cls, DesignBlock) or set(rec.parameters) <= set(cls.FIXED_PARAMETERS):
+        if cls is None or not issubclass(cls, DesignBlock):
             continue
+        buses = [link.to for link in rec.role_links("bus") if link.to in db and db[link.to].type == BUS_TYPE]
+        if set(rec.parameters) <= set(cls.FIXED_PARAMETERS) and not buses:
+            continue  # (no setting given, no bus named: nothing to hold against the design)
         params = Params({name: p.value for name, p in rec.parameters.items()})
         try:
             design = cls.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
@@ -552,6 +557,13 @@ def setting_problems(db) -> list[Problem]:
         try:
             if not declaration_problems(design):
                 out.extend(record_setting_problems(rec, design))
+                if buses:
+                    try:
+                        bus = Bus.from_record(db[buses[0]])
+                    except FesError:  # (the bus record's own problems are the loader's and the assembly's)
+                        continue
+                    out.extend(Problem(rec.location, why, "bus")
+                               for why in bus.refusals(design.name, rec.id, design.inputs))
         finally:
             design.close()
     return out

@@ -106,11 +106,12 @@ class Bus:
         """Why each of ``inputs`` may not be read by ``design`` (record ``record``); empty when all may."""
         out = []
         who = f"design {design!r} (record {record!r})"
+        missing = [name for name in inputs if name not in self]
+        if missing:  # (one message: the bus's list once, not once per signal)
+            out.append(f"{who} reads {', '.join(map(repr, missing))}, which {'is' if len(missing) == 1 else 'are'} "
+                       f"not on {self.where()}; readable signals: " + (", ".join(self.readable) or "(none)"))
         for name in inputs:
-            if name not in self:
-                out.append(f"{who} reads {name!r}, which is not on {self.where()}; readable signals: "
-                           + (", ".join(self.readable) or "(none)"))
-            elif not self[name].readable:
+            if name in self and not self[name].readable:
                 out.append(f"{who} reads {name!r}, which {self.where()} marks unreadable")
         return out
 
