@@ -531,14 +531,24 @@ def _draws_problem(spec: Setting, unc, unit: str | None) -> str | None:
             f"[{fmt(lo)}, {fmt(hi)}]{'' if shown == '1' else ' ' + shown}{hint}")
 
 
+def record_design(rec) -> Design:
+    """The design a design record (of a :class:`DesignBlock` type) makes from its nominal values, outside any
+    scenario (what ``fes validate`` and ``fes designs linear`` hold against the record); raises what the
+    block's ``make_design`` raises (:class:`~fes.errors.AssemblyError`, :class:`~fes.errors.UsageError`)."""
+    from types import SimpleNamespace
+
+    from ..graph.block import Params, block_class
+
+    params = Params({name: p.value for name, p in rec.parameters.items()})
+    return block_class(rec.type).make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+
+
 def setting_problems(db) -> list[Problem]:
     """What ``fes validate`` finds wrong with the database's design records against their designs: settings out
     of their designs' bounds (:func:`record_setting_problems`), and inputs that the bus the record links does not
     carry or marks unreadable. A design that cannot be made is the assembly's to report (and, for a state-space
     design's filter file, :func:`fes.fdd.statespace.record_problems`)."""
-    from types import SimpleNamespace
-
-    from ..graph.block import Params, block_class
+    from ..graph.block import block_class
     from .bus import BUS_TYPE, Bus
 
     out = []
@@ -549,9 +559,8 @@ def setting_problems(db) -> list[Problem]:
         buses = [link.to for link in rec.role_links("bus") if link.to in db and db[link.to].type == BUS_TYPE]
         if set(rec.parameters) <= set(cls.FIXED_PARAMETERS) and not buses:
             continue  # (no setting given, no bus named: nothing to hold against the design)
-        params = Params({name: p.value for name, p in rec.parameters.items()})
         try:
-            design = cls.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+            design = record_design(rec)
         except FesError:
             continue
         try:

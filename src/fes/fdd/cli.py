@@ -185,18 +185,16 @@ def _statespace_filter(args):
         return load_statespace(path), path.name
     db = _database(args.db) if args.db is not None or ":" not in spec else None
     if db is not None and spec in db:  # a design record (fdd.statespace, fdd.design, ...): the design it makes
-        from types import SimpleNamespace
-
         from ..errors import AssemblyError
-        from ..graph.block import Params, block_class
+        from ..graph.block import block_class
+        from .api import record_design
 
         rec = db[spec]
         cls = block_class(rec.type)
         if cls is None or not issubclass(cls, DesignBlock):
             raise UsageError(f"{spec!r} is a {rec.type} record, not a design record")
-        params = Params({k: p.value for k, p in rec.parameters.items()})
         try:
-            d = cls.make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
+            d = record_design(rec)
         except AssemblyError as exc:
             raise UsageError("; ".join(p.message for p in exc.problems)) from None
     else:

@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import AssemblyError, UsageError
 from ..graph.block import BlockContext, Params, register_block
-from .api import RULES, Design, DesignBlock, Setting
+from .api import RULES, Design, DesignBlock, Setting, record_design
 from .evaluation import AdaptiveThreshold, Cusum, Latch, ThresholdConfirm
 
 DISCRETISATIONS = {"zoh": "zoh", "foh": "foh", "tustin": "bilinear"}
@@ -464,15 +464,12 @@ def record_problems(db) -> list:
     """What ``fes validate`` finds wrong with the database's ``fdd.statespace`` records before anything flies:
     a filter file missing, unreadable or malformed, or one the record's names and sample time do not fit (the
     records' nominal values; :class:`~fes.errors.Problem` at each record)."""
-    from types import SimpleNamespace
-
     from ..errors import Problem
 
     out = []
     for rec in db.of_type(StateSpaceDesignBlock.type_name):
-        params = Params({name: p.value for name, p in rec.parameters.items()})
         try:
-            StateSpaceDesignBlock.make_design(params, SimpleNamespace(name=rec.id, location=rec.location)).close()
+            record_design(rec).close()
         except AssemblyError as exc:
             out.extend(Problem(rec.location, p.message, "file") for p in exc.problems)
         except UsageError as exc:

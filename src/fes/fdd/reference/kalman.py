@@ -170,7 +170,8 @@ class KalmanCusum(GlobalFilter):
         self._cusum = Cusum(settings["drift"], settings["threshold"])
         self._cusum.reset(n_runs, 1)
         # the bound is on the statistic (the residual cusum); none applies to the estimate itself
-        self.threshold = np.column_stack([np.full(n_runs, np.nan), self._cusum._h[:, 0]])
+        self.threshold = np.column_stack([np.full(n_runs, np.nan),
+                                          np.broadcast_to(np.asarray(settings["threshold"], dtype=float), (n_runs,))])
 
     def evaluate(self, f, activity):
         spread = self._floor + np.sum(self._gains * activity, axis=1, keepdims=True)
