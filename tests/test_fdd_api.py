@@ -411,6 +411,88 @@ def test_validate_names_the_line_of_a_design_record_out_of_bounds(tmp_path, caps
     assert "d_drawn_above_zero" not in err and "fes validate: 4 problems" in err
 
 
+JOINTS = """<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="joints">
+    <record id="d_envelope" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{designs}:TrackingMonitor"/>
+      <parameter name="threshold" value="0.02"/>
+      <parameter name="confirmation_time" value="60" unit="ms"/>
+      <joint name="envelope" kind="polygon" parameters="threshold confirmation_time" units="1 ms">
+        <row>0.01 -40</row> <row>0.03 20</row> <row>0.03 100</row> <row>0.01 100</row>
+      </joint>
+    </record>
+    <record id="d_cases" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{designs}:TrackingMonitor"/>
+      <parameter name="threshold" value="0.02"/>
+      <parameter name="time_constant" value="0.2" unit="s"/>
+      <joint name="cases" kind="table" parameters="threshold time_constant" units="1 s">
+        <row>0.02 0.2</row> <row weight="2">-0.01 0.1</row>
+      </joint>
+    </record>
+    <record id="d_spread" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{designs}:TrackingMonitor"/>
+      <parameter name="threshold" value="0.02"/>
+      <parameter name="time_constant" value="0.2" unit="s"/>
+      <joint name="spread" kind="normal" parameters="threshold time_constant" units="1 s">
+        <sigma>0.005 0.01</sigma>
+      </joint>
+    </record>
+    <record id="d_inside" type="fdd.design.tracking_monitor">
+      <parameter name="plugin" value="{designs}:TrackingMonitor"/>
+      <parameter name="threshold" value="0.02"/>
+      <parameter name="confirmation_time" value="60" unit="ms"/>
+      <joint name="envelope" kind="polygon" parameters="threshold confirmation_time" units="1 ms">
+        <row>0 0</row> <row>0.03 20</row> <row>0.03 100</row> <row>0.01 100</row>
+      </joint>
+    </record>
+  </table>
+</fesdb>
+"""
+
+
+def test_validate_names_the_line_of_a_joint_uncertainty_that_draws_a_setting_out_of_bounds(tmp_path, capsys):
+    """A polygon or table joint whose vertices or cases reach outside a design's bounds, in the unit the record
+    gives the setting in; a normal joint over a bounded setting, unbounded; one on the bounds themselves is
+    none of validate's business."""
+    from fdd_support import CATALOGUE, DESIGNS, FIXTURE
+
+    from fes.cli import main
+
+    path = tmp_path / "joints.xml"
+    path.write_text(JOINTS.format(designs=DESIGNS))
+    assert main(["validate", str(CATALOGUE), str(FIXTURE), str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}:8:7: design record 'd_envelope': setting 'confirmation_time' of design 'tracking_monitor' " \
+           "must be >= 0 s, but its polygon joint 'envelope' draws from [-40, 100] ms" in err, err
+    assert f"{path}:16:7: design record 'd_cases': setting 'threshold' of design 'tracking_monitor' must be " \
+           ">= 0, but its table joint 'cases' draws from [-0.01, 0.02] (" in err, err
+    unbounded = "draws from [-inf, inf]{} (use a polygon or table joint for a bounded setting)"
+    assert f"{path}:24:7: design record 'd_spread': setting 'threshold' of design 'tracking_monitor' must be " \
+           f">= 0, but its normal joint 'spread' {unbounded.format('')}" in err, err
+    assert f"{path}:24:7: design record 'd_spread': setting 'time_constant' of design 'tracking_monitor' must " \
+           f"be > 0 s, but its normal joint 'spread' {unbounded.format(' s')}" in err, err
+    # the thresholds and time constants the joints draw in bounds, the inside envelope: nothing of them
+    assert "d_inside" not in err and err.count("joint '") == 4
+    assert "fes validate: 6 problems" in err  # (and the fixture's own two)
+
+
+def test_a_setting_given_elsewhere_is_not_held_to_its_joint(tmp_path):
+    """``fes check-design RECORD --set confirmation_time=...``: the value set replaces the joint's draws."""
+    from fdd_support import DESIGNS
+
+    from fes.fdd.api import record_design, record_setting_problems
+
+    path = tmp_path / "joints.xml"
+    path.write_text(JOINTS.format(designs=DESIGNS))
+    rec = fixture_db(path)["d_envelope"]
+    design = record_design(rec)
+    held = record_setting_problems(rec, design)
+    assert [(p.location.line, p.message.split(": ", 1)[1][:31]) for p in held] == \
+        [(8, "setting 'confirmation_time' of ")]
+    assert record_setting_problems(rec, design, skip={"confirmation_time"}) == []
+
+
 def test_validate_refuses_a_state_space_record_of_more_thresholds_than_residuals(tmp_path, capsys):
     """The record type takes a threshold per residual (shape n_res): the filter's one residual is its design's
     shape, which the record's two thresholds do not fit."""

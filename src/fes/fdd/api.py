@@ -476,10 +476,11 @@ def _bounds_problems(s: Setting) -> list[str]:
 
 def record_setting_problems(record, design: Design, skip=()) -> list[Problem]:
     """The settings a design record gives (a :class:`fes.db.model.Record`) that its design's bounds refuse, at
-    their lines of the database: a nominal value out of bounds, or an uncertainty that can draw one. ``skip``:
-    settings given elsewhere (``--set``). Values drawn by a joint uncertainty or derived by an expression are
-    checked per run when the block is built."""
+    their lines of the database: a nominal value out of bounds, or an uncertainty (its own, or a joint over it)
+    that can draw one. ``skip``: settings given elsewhere (``--set``). Values derived by an expression are checked
+    per run when the block is built."""
     out = []
+    joints = {q.rpartition(".")[2]: (j, k) for j in record.joints for k, q in enumerate(j.parameters)}
     for name, p in record.parameters.items():
         spec = design.settings.get(name)
         if name in skip or p.is_text or not isinstance(spec, Setting):
@@ -502,6 +503,8 @@ def record_setting_problems(record, design: Design, skip=()) -> list[Problem]:
         where = p.location
         if problem is None and p.uncertainty is not None:
             problem, where = _draws_problem(spec, p.uncertainty, shown), p.uncertainty.location
+        elif problem is None and name in joints:
+            problem, where = _joint_draws_problem(spec, *joints[name], shown), joints[name][0].location
         if problem:
             out.append(Problem(where, f"design record {record.id!r}: setting {name!r} of design {design.name!r} "
                                f"{problem}", "bounds"))
@@ -514,11 +517,27 @@ def _draws_problem(spec: Setting, unc, unit: str | None) -> str | None:
     from ..db import distributions
 
     lo, hi = distributions.support(unc.distribution, unc.args)
+    lowest = np.nextafter(0.0, 1.0) if unc.distribution == "lognormal" else lo  # (a lognormal draws > 0)
+    return _range_problem(spec, lo, hi, f"{unc.distribution} uncertainty", unit, "truncnormal", lowest)
+
+
+def _joint_draws_problem(spec: Setting, joint, k: int, unit: str | None) -> str | None:
+    """Why the draws of a joint uncertainty for its ``k``-th parameter can fall outside a setting's bounds: the
+    span of its vertices' or cases' column (a polygon draws within its vertices), a normal's whole line."""
+    points = joint.data.get("vertices", joint.data.get("cases"))
+    lo, hi = (-math.inf, math.inf) if points is None else (float(points[:, k].min()), float(points[:, k].max()))
+    return _range_problem(spec, lo, hi, f"{joint.kind} joint {joint.name!r}", unit, "a polygon or table joint")
+
+
+def _range_problem(spec: Setting, lo: float, hi: float, what: str, unit: str | None, bounded_kind: str,
+                   lowest: float | None = None) -> str | None:
+    """Why draws over ``[lo, hi]`` (SI; ``lowest``: the least value actually drawn, default ``lo``) by ``what``
+    can fall outside a setting's bounds, or None; ``bounded_kind`` is what to use instead of unbounded draws."""
 
     def outside(x, bounded: bool) -> bool:  # an infinite end (a normal's tail) where the setting is bounded
         return spec.check(x) is not None if math.isfinite(x) else bounded
 
-    lowest = np.nextafter(0.0, 1.0) if unc.distribution == "lognormal" else lo  # (a lognormal draws > 0)
+    lowest = lo if lowest is None else lowest
     if not (outside(lowest, spec.minimum is not None or spec.positive) or outside(hi, spec.maximum is not None)):
         return None
     shown = unit or spec.unit
@@ -526,8 +545,8 @@ def _draws_problem(spec: Setting, unc, unit: str | None) -> str | None:
     def fmt(x):
         return f"{float(UNITS[shown].from_si(x)):g}" if math.isfinite(x) else ("-inf" if x < 0 else "inf")
 
-    hint = "" if math.isfinite(lo) and math.isfinite(hi) else " (use truncnormal for a bounded setting)"
-    return (f"must be {spec.bounds}, but its {unc.distribution} uncertainty draws from "
+    hint = "" if math.isfinite(lo) and math.isfinite(hi) else f" (use {bounded_kind} for a bounded setting)"
+    return (f"must be {spec.bounds}, but its {what} draws from "
             f"[{fmt(lo)}, {fmt(hi)}]{'' if shown == '1' else ' ' + shown}{hint}")
 
 
