@@ -26,21 +26,43 @@ def feed(blk, steps, n=2):
     return outs
 
 
-def test_isolated_design_gives_the_in_process_results_bit_for_bit():
-    db = fixture_db()
-    members = ["d_inprocess", "d_isolated"]
-    _, graph, seen = run_scenario(db, members, n_runs=2, unit_points="random",
+def test_isolated_design_gives_the_in_process_results_bit_for_bit(tmp_path):
+    """Residuals and alarms; and the thresholds an adaptive design, or a rule of its own, applied (the report
+    draws them), which the worker sends back with each step's outputs."""
+    record = """
+    <record id="{0}_{2}" type="fdd.design">
+      <parameter name="plugin" value="{designs}:{1}"/>
+      <parameter name="isolation" value="{2}"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>"""
+    records = [record.format(rid, cls, where, designs=DESIGNS)
+               for rid, cls in (("d_adaptive", "AdaptiveMonitor"), ("d_own", "OwnRule"))
+               for where in ("inprocess", "process")]
+    rules = tmp_path / "rules.xml"
+    rules.write_text('<?xml version="1.0" encoding="UTF-8"?>\n<fesdb xmlns="urn:fes:fesdb:1" format="1.0" '
+                     f'revision="t">\n  <table name="rules">{"".join(records)}\n  </table>\n</fesdb>\n')
+    members = ["d_inprocess", "d_isolated", "d_adaptive_inprocess", "d_adaptive_process", "d_own_inprocess",
+               "d_own_process"]
+    thresholds = [f"{d}_{where}.thresholds" for d in ("d_adaptive", "d_own") for where in ("inprocess", "process")]
+    _, graph, seen = run_scenario(fixture_db(rules), members, n_runs=2, duration=1.0, unit_points="random",
                                   observe=["d_inprocess.residuals", "d_isolated.residuals", "d_isolated.alarms",
-                                           "d_inprocess.alarms"])
-    iso = graph.blocks["d_isolated"].design
+                                           "d_inprocess.alarms", *thresholds])
+    isolated = [graph.blocks[m].design for m in members[1::2]]
     try:
-        assert isinstance(iso, IsolatedDesign) and iso.pid is not None
+        iso = isolated[0]
+        assert all(isinstance(d, IsolatedDesign) and d.pid is not None for d in isolated)
         assert (iso.name, iso.version, tuple(iso.inputs)) == ("tracking_monitor", "1.2", ("cmd.y", "act.y"))
         np.testing.assert_array_equal(seen["d_isolated.residuals"], seen["d_inprocess.residuals"])
         np.testing.assert_array_equal(seen["d_isolated.alarms"], seen["d_inprocess.alarms"])
         assert seen["d_inprocess.alarms"].any()  # the comparison covers alarms that fire
+        for inprocess, process in zip(thresholds[::2], thresholds[1::2]):
+            applied = seen[inprocess]
+            assert np.isfinite(applied).all() and np.ptp(applied[0]) > 0 and np.ptp(applied[:, -1]) > 0, inprocess
+            assert seen[process].tobytes() == applied.tobytes(), process  # (per run and sample, not NaN)
+        assert graph.blocks["d_own_process"].applies_thresholds  # (sets_threshold, as the worker's design says)
     finally:
-        iso.close()
+        for d in isolated:
+            d.close()
 
 
 def test_an_isolated_designs_code_is_imported_in_the_worker_only(tmp_path):

@@ -2,8 +2,9 @@
 
 :class:`IsolatedDesign` stands for a design whose class is imported only in a worker process (started with
 ``spawn``, so it shares nothing with this one but what is sent to it). Each ``reset`` and ``step`` is one
-message each way. Messages carry numbers and names only, a JSON header and raw numeric arrays: nothing the
-worker sends is unpickled or can run code here. A worker that raises, answers too late
+message each way; a step's answer carries the design's :attr:`~fes.fdd.api.Design.threshold` too, where it
+applies one (the block's ``thresholds`` output). Messages carry numbers and names only, a JSON header and raw
+numeric arrays: nothing the worker sends is unpickled or can run code here. A worker that raises, answers too late
 (``timeout``), sends something malformed or dies makes the call raise, and the :class:`~fes.fdd.api.DesignBlock`
 records it as the failure of its runs; the simulation goes on without it.
 
@@ -26,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import FesError, UsageError, raised
-from .api import API_VERSION, AlarmClass, Design, DesignContext, Setting
+from .api import API_VERSION, APPLIED_THRESHOLD_RULES, AlarmClass, Design, DesignContext, Setting
 
 #: the largest message accepted from a worker (bytes)
 MAX_MESSAGE = 1 << 30
@@ -183,6 +184,8 @@ class IsolatedDesign(Design):
         self.direct_feedthrough = bool(info.get("direct_feedthrough", True))
         self.n_states = int(info.get("n_states", 0))
         self.evaluation = str(info.get("evaluation", ""))
+        self.sets_threshold = bool(info.get("sets_threshold", False))
+        self._applies_threshold = self.evaluation in APPLIED_THRESHOLD_RULES or self.sets_threshold
 
     # -- calls ------------------------------------------------------------------------------------------------
     def reset(self, n_runs, settings, ctx: DesignContext):
@@ -195,9 +198,12 @@ class IsolatedDesign(Design):
         self._call(header, arrays)
 
     def step(self, t, u):
-        return tuple(self._call({"op": "step", "t": float(t)}, [u]))
+        reply, out = self._call({"op": "step", "t": float(t)}, [u])
+        if self._applies_threshold:  # the worker's Design.threshold after this step, last (None: not sent)
+            self.threshold = out.pop() if reply.get("threshold") else None
+        return tuple(out)
 
-    def _call(self, header, arrays) -> list[np.ndarray]:
+    def _call(self, header, arrays) -> tuple[dict, list[np.ndarray]]:
         if self._finalizer.alive is False or not self._proc.is_alive():
             raise WorkerCrashed(f"the worker process is not running (exit code {self._proc.exitcode})")
         try:
@@ -207,7 +213,7 @@ class IsolatedDesign(Design):
         reply, out = self._receive(what=header["op"])
         if "error" in reply:
             raise DesignRaised(str(reply["error"]))
-        return out
+        return reply, out
 
     def _receive(self, what: str, timeout: float | None = None):
         timeout = self.timeout if timeout is None else timeout
@@ -271,6 +277,8 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copi
         design = design_from_spec(spec, base_dir=base_dir)
         info = design.info()
         info["alarms"] = [AlarmClass.parse(a).name for a in design.alarms]
+        info["sets_threshold"] = bool(design.sets_threshold)  # (not a declaration info() gives the results file)
+        applies_threshold = design.evaluation in APPLIED_THRESHOLD_RULES or design.sets_threshold
     except Exception as exc:  # noqa: BLE001 - report, do not crash
         conn.send_bytes(pack({"error": f"{type(exc).__name__}: {exc}"}))
         return
@@ -281,6 +289,7 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copi
         except (EOFError, OSError):
             return
         op = header.get("op")
+        reply = {"ok": True}
         if op == "close":
             design.close()
             return
@@ -302,9 +311,23 @@ def _serve(conn, spec: str, base_dir: str | None, memory_limit: int | None, copi
                 for a in out:
                     if a.dtype.kind not in "biuf":
                         raise TypeError(f"step() returned an array of dtype {a.dtype}, expected float (or bool)")
+                threshold = _applied_threshold(design) if applies_threshold else None
+                if threshold is not None:  # the block's thresholds output, sent last
+                    out.append(threshold)
+                    reply["threshold"] = True
             else:
                 raise ValueError(f"unknown operation {op!r}")
         except (Exception, SystemExit) as exc:  # noqa: BLE001 - sent back as the design's failure
             conn.send_bytes(pack({"error": raised(exc)}))  # (with the line of the design's file it raised at)
             continue
-        conn.send_bytes(pack({"ok": True}, out))
+        conn.send_bytes(pack(reply, out))
+
+
+def _applied_threshold(design: Design) -> np.ndarray | None:
+    """The design's :attr:`Design.threshold` as float64, as the block reads it in process; None where it gives
+    none, or none that is numbers (the block outputs NaN for it then, as in process)."""
+    value = getattr(design, "threshold", None)
+    try:
+        return None if value is None else np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return None

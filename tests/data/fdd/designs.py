@@ -98,6 +98,31 @@ class Feedback(TrackingMonitor):
     direct_feedthrough = False
 
 
+class AdaptiveMonitor(TrackingMonitor):
+    """The threshold rises with the command's activity, per run and sample: the block outputs it."""
+
+    name = "adaptive_monitor"
+    evaluation = "adaptive"
+
+    def reset(self, n_runs, settings, ctx):
+        super().reset(n_runs, settings, ctx)
+        self.base, self.activity = settings["threshold"][:, None], np.zeros((n_runs, 1))
+
+    def step(self, t, u):
+        r, _ = super().step(t, u)
+        self.activity += 0.1 * (np.abs(u[:, :1]) - self.activity)
+        self.threshold = self.base + 0.5 * self.activity
+        return r, np.abs(r) > self.threshold
+
+
+class OwnRule(AdaptiveMonitor):
+    """A rule of its own that says the threshold it applied."""
+
+    name = "own_rule"
+    evaluation = ""
+    sets_threshold = True
+
+
 # -- deliberately broken --------------------------------------------------------------------------------------
 
 
