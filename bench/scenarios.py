@@ -22,7 +22,7 @@ from fes.graph.engine import Engine
 
 
 def simulate(db, scenario, n, duration, seed=0):
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0 = time.perf_counter()
     asm = assemble(db, scenario, n, seed=seed, unit_points=None if n == 1 else "random")
     t1, c1 = time.perf_counter(), time.process_time()
     res = Engine(asm.graph).run(duration, log=["rcam.phi", "fcl.ail_li_cmd"])

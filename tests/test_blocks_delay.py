@@ -47,7 +47,7 @@ def test_delay_breaks_an_algebraic_loop():
 
 
 def test_delay_counts_its_own_samples():
-    h, ts = 0.01, 0.04
+    ts = 0.04
     y, u, _ = delayed({"delay": 0.08, "sample_time": ts}, duration=1.0)
     hits = y[0, ::4]
     np.testing.assert_array_equal(hits[2:], u[0, ::4][:-2])  # two samples of 0.04 s

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..graph.block import Block, BlockContext, Params, register_block
+from ..graph.block import BlockContext, Params, register_block
 from ._base import GenericBlock, ParameterError, sample_time, scalar, text
 
 

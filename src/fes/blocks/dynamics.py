@@ -242,7 +242,7 @@ class TransferFunction(GenericBlock):
         if excess > 0:
             if np.any(num[:, :excess] != 0):
                 raise ParameterError(
-                    self, "num", f"is of higher degree than den: the transfer function must be proper"
+                    self, "num", "is of higher degree than den: the transfer function must be proper"
                 )
             num = num[:, excess:]
         A, B, C, D = _realise(num, den)

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..graph.block import Block, BlockContext, Params, RunStreams, register_block
+from ..graph.block import BlockContext, Params, RunStreams, register_block
 from ._base import GenericBlock, ParameterError, sample_time, scalar
 
 #: samples drawn per run and per refill

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..graph.block import Block, BlockContext, Params, register_block
+from ..graph.block import BlockContext, Params, register_block
 from ._base import GenericBlock, ParameterError, compact, real, reached, scalar, switch_threshold, text
 
 
