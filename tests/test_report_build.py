@@ -438,3 +438,18 @@ def test_the_pdf_s_tables_break_no_name_and_no_number():
     cut = tables._shortened(settings, 60)
     assert len(cut) <= 60 and cut.endswith(", …") and settings.startswith(cut[:-3])
     assert build._part(0, 1) == "" and build._part(0, 2) == " (1/2)" and build._part(1, 2) == " (continued 2/2)"
+
+
+def test_the_provenance_says_which_masking_times_scored():
+    from fes.report.tables import masking_statement
+
+    def doc(*own):
+        return {"masking_time_s": 0.0, "scenarios": [{"id": f"sc{i}", "requirement": {"masking_time_s": t}}
+                                                     for i, t in enumerate(own)]}
+
+    assert masking_statement(doc(None, None)) == "0 s (the campaign's)"
+    # a requirement's own masking time is what scored its scenario, not the campaign's 0 s
+    assert masking_statement(doc(5.0, 5.0, 2.0)) == (
+        "set by the scenarios' requirements: 2 s in sc2; 5 s in sc0, sc1 (the campaign's 0 s applies to none)")
+    assert masking_statement(doc(None, 5.0)) == (
+        "0 s (the campaign's); set by the scenarios' requirements instead: 5 s in sc1")

@@ -173,7 +173,7 @@ def provenance(a: Assessment) -> tuple[list[str], list[list[str]]]:
         ["sampling", f"{camp.get('sampling', '?')}, {camp.get('samples', '?')} sample(s) per scenario"
                      + (", grid " + " ".join(f"{g[0]}={g[1]}" for g in camp.get("grid", [])) if camp.get("grid") else "")
                      + (", with a nominal run" if camp.get("nominal", True) else "")],
-        ["masking time (campaign)", f"{doc['masking_time_s']:g} s"],
+        ["masking time", masking_statement(doc)],
         ["database hash", str(p.get("database_hash"))],
         ["FES version (campaign / report)", f"{p.get('fes_version')} / {doc['fes_version']}"],
         ["created", str(p.get("created"))],
@@ -184,6 +184,23 @@ def provenance(a: Assessment) -> tuple[list[str], list[list[str]]]:
         ["runs", ", ".join(f"{v} {k}" for k, v in doc["run_status"].items())],
     ]
     return ["item", "value"], rows
+
+
+def masking_statement(doc: dict) -> str:
+    """The masking times the scores used: the campaign's, and those the scenarios' requirements set instead
+    (a requirement's own masking time takes the campaign's place)."""
+    own: dict[float, list[str]] = {}
+    for sc in doc["scenarios"]:
+        t = sc["requirement"].get("masking_time_s")
+        if t is not None:
+            own.setdefault(float(t), []).append(sc["id"])
+    campaign = f"{doc['masking_time_s']:g} s"
+    if not own:
+        return f"{campaign} (the campaign's)"
+    set_by = "; ".join(f"{t:g} s in {', '.join(ids)}" for t, ids in sorted(own.items()))
+    if sum(len(ids) for ids in own.values()) == len(doc["scenarios"]):
+        return f"set by the scenarios' requirements: {set_by} (the campaign's {campaign} applies to none)"
+    return f"{campaign} (the campaign's); set by the scenarios' requirements instead: {set_by}"
 
 
 def purpose_statement(a: Assessment) -> str:
