@@ -103,9 +103,9 @@ def test_module_and_file_specs():
 @pytest.mark.parametrize("spec, message", [
     ("no_such_design", "no design named 'no_such_design'; registered designs:"),
     ("no_such_module_xyz:Cls", "cannot import module 'no_such_module_xyz'"),
-    ("designs:Nope", "has no 'Nope'; designs in it: AlarmNotBinary"),
+    ("designs:Nope", "has no 'Nope'; designs in it: AdaptiveMonitor, AlarmNotBinary"),
     ("designs:np", "is a module, not a subclass of fes.fdd.Design"),
-    ("designs.py:Nope", "'designs.py:Nope': designs.py has no 'Nope'; designs in it: AlarmNotBinary"),
+    ("designs.py:Nope", "'designs.py:Nope': designs.py has no 'Nope'; designs in it: AdaptiveMonitor, AlarmNotBinary"),
     ("designs.py:np.ndarray", "is the class ndarray, not a subclass"),
     ("missing/file.py:Cls", "no such file"),
 ])
