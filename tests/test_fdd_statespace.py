@@ -152,8 +152,9 @@ def test_bad_filter_files_get_a_clear_error(tmp_path, content, message):
 
 def test_unreadable_files(tmp_path):
     (tmp_path / "x.mat").write_bytes(b"not a mat file at all")
-    with pytest.raises(UsageError, match="cannot be read as a .mat"):
+    with pytest.raises(UsageError, match=r"x.mat: not a MATLAB .mat file \(v5/v7 or v7.3") as err:
         load_statespace(tmp_path / "x.mat")
+    assert "Error" not in str(err.value)  # (no exception's name leaked from the reader)
     with pytest.raises(UsageError, match="no such state-space file"):
         load_statespace(tmp_path / "missing.npz")
     (tmp_path / "f.txt").write_text("A")
@@ -290,3 +291,15 @@ def test_check_design_fails_a_filter_whose_residuals_grow_without_bound(tmp_path
     db = record_file(tmp_path, stable, threshold="1")
     assert main(["check-design", "f_test", "--db", str(CATALOGUE), "--db", str(FIXTURE), "--db", str(db)]) == 0
     assert "PASS  filter stability" in capsys.readouterr().out
+
+
+def test_a_text_file_named_mat_is_no_matlab_file_to_fes_designs_linear(tmp_path, capsys):
+    """A text file with a .mat name: not a MATLAB .mat file, said plainly (no IndexError from the reader), exit 2."""
+    from fes.cli import main
+
+    garbage = tmp_path / "garbage.mat"
+    garbage.write_text("this is not a mat file\n")
+    assert main(["designs", "linear", str(garbage)]) == 2
+    err = capsys.readouterr().err
+    assert f"{garbage}: not a MATLAB .mat file (v5/v7 or v7.3" in err, err
+    assert "IndexError" not in err and "index out of range" not in err

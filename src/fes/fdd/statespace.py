@@ -144,14 +144,21 @@ def load_statespace(path: str | Path) -> StateSpaceFilter:
         elif suffix == ".mat":
             import h5py
 
-            data = _read_mat73(path) if h5py.is_hdf5(str(path)) else _read_mat5(path)
+            if h5py.is_hdf5(str(path)):
+                data = _read_mat73(path)
+            elif not _mat5_header(path):
+                raise UsageError(f"{path}: not a MATLAB .mat file (v5/v7 or v7.3, as MATLAB's save -v7 or -v7.3 "
+                                 "writes one)")
+            else:
+                data = _read_mat5(path)
         else:
             raise UsageError(f"{path}: a state-space file is .npz or .mat, not {suffix or 'without extension'}")
     except UsageError:
         raise
     except Exception as exc:  # noqa: BLE001 - a corrupt file of any kind is the user's input
-        raise UsageError(f"{path}: cannot be read as a {suffix} state-space file ({type(exc).__name__}: {exc})") \
-            from None
+        why = str(exc).strip() or type(exc).__name__
+        raise UsageError(f"{path}: cannot be read as a {suffix} state-space file (a damaged or truncated file? "
+                         f"{why})") from None
     missing = [k for k in "ABC" if k not in data]
     if missing:
         raise UsageError(f"{path}: missing matrices {', '.join(missing)} (expected A, B, C and optionally D, Ts, "
@@ -188,6 +195,14 @@ def _names(v, path, what: str) -> list[str]:
     if a.dtype.kind in "US":
         return [str(s).strip() for s in a.reshape(-1)]
     raise UsageError(f"{path}: {what} must be names (strings), got an array of {a.dtype}")
+
+
+def _mat5_header(path: Path) -> bool:
+    """Whether the file opens with a MATLAB v5/v7 header: 128 bytes, the endian indicator ``IM`` or ``MI`` last
+    (``MATLAB 5.0 MAT-file`` text first)."""
+    with open(path, "rb") as f:
+        head = f.read(128)
+    return len(head) == 128 and head[126:128] in (b"IM", b"MI")
 
 
 def _read_npz(path: Path) -> dict:
