@@ -303,3 +303,26 @@ def test_a_text_file_named_mat_is_no_matlab_file_to_fes_designs_linear(tmp_path,
     err = capsys.readouterr().err
     assert f"{garbage}: not a MATLAB .mat file (v5/v7 or v7.3" in err, err
     assert "IndexError" not in err and "index out of range" not in err
+
+
+@pytest.mark.parametrize("fmt", ["npz", "mat5"])
+def test_a_wrong_shape_blames_the_matrix_the_rest_of_the_file_disagrees_with(tmp_path, fmt):
+    """B of 9 columns, D 1 x 10 and 10 input names: B is the odd one out, not D."""
+    names = [f"s{i}.y" for i in range(10)]
+    content = {"A": -np.eye(2), "B": np.ones((2, 9)), "C": np.ones((1, 2)), "D": np.zeros((1, 10)), "Ts": 0.0}
+    if fmt == "npz":
+        p = tmp_path / "f.npz"
+        np.savez(p, **content, inputs=np.asarray(names))
+    else:
+        p = tmp_path / "f.mat"
+        cell = np.empty((1, 10), dtype=object)
+        cell[0, :] = names
+        scipy.io.savemat(p, {**content, "inputs": cell})
+    with pytest.raises(UsageError) as err:
+        load_statespace(p)
+    assert str(err.value) == f"{p}: B has 9 columns for 10 inputs"
+    # C the odd one out among C, D and the residual names
+    np.savez(p := tmp_path / "c.npz", A=-np.eye(2), B=np.ones((2, 3)), C=np.ones((2, 2)), D=np.zeros((1, 3)),
+             residuals=np.asarray(["r"]))
+    with pytest.raises(UsageError, match=r"c.npz: C has 2 rows for 1 residuals\Z"):
+        load_statespace(p)

@@ -69,8 +69,12 @@ class StateSpaceFilter:
                 raise UsageError(f"{self.source}: {k} must be a matrix of numbers, got {what}") from None
             setattr(self, k, np.atleast_2d(v) if v.size else np.zeros((0, 0)))
         n = self.A.shape[0]
-        m = self.B.shape[1] if self.B.size else self.D.shape[1]
-        p = self.C.shape[0] if self.C.size else self.D.shape[0]
+        # the input and residual counts are those most of the file agrees on (B's columns, D's, the names), so
+        # that the one matrix or name list that disagrees is the one blamed
+        m = _agreed([self.B.shape[1]] if self.B.size else [], [self.D.shape[1]] if self.D.size else [],
+                    [len(self.inputs)] if self.inputs else [])
+        p = _agreed([self.C.shape[0]] if self.C.size else [], [self.D.shape[0]] if self.D.size else [],
+                    [len(self.residuals)] if self.residuals else [])
         if not self.D.size:
             self.D = np.zeros((p, m))
         if n == 0:
@@ -79,9 +83,11 @@ class StateSpaceFilter:
         if self.A.shape != (n, n):
             problems.append(f"A is {_dims(self.A)}, expected square")
         if self.B.shape != (n, m):
-            problems.append(f"B is {_dims(self.B)}, expected {n} x {m} (states x inputs)")
+            problems.append(f"B has {self.B.shape[1]} columns for {m} inputs" if self.B.shape[0] == n else
+                            f"B is {_dims(self.B)}, expected {n} x {m} (states x inputs)")
         if self.C.shape != (p, n):
-            problems.append(f"C is {_dims(self.C)}, expected {p} x {n} (residuals x states)")
+            problems.append(f"C has {self.C.shape[0]} rows for {p} residuals" if self.C.shape[1] == n else
+                            f"C is {_dims(self.C)}, expected {p} x {n} (residuals x states)")
         if self.D.shape != (p, m):
             problems.append(f"D is {_dims(self.D)}, expected {p} x {m} (residuals x inputs)")
         for k in "ABCD":
@@ -123,6 +129,12 @@ class StateSpaceFilter:
             raise UsageError(f"discretisation {method!r}: expected one of {', '.join(DISCRETISATIONS)}")
         Ad, Bd, Cd, Dd, _ = cont2discrete((self.A, self.B, self.C, self.D), sample_time, DISCRETISATIONS[method])
         return replace(self, A=Ad, B=Bd, C=Cd, D=Dd, dt=float(sample_time))
+
+
+def _agreed(*votes: list[int]) -> int:
+    """The count most of ``votes`` give (each a list of none or one count, the first's on a tie), or 0."""
+    counts = [v[0] for v in votes if v]
+    return max(counts, key=lambda k: (counts.count(k), -counts.index(k))) if counts else 0
 
 
 def _dims(a: np.ndarray) -> str:
