@@ -326,3 +326,20 @@ def test_a_wrong_shape_blames_the_matrix_the_rest_of_the_file_disagrees_with(tmp
              residuals=np.asarray(["r"]))
     with pytest.raises(UsageError, match=r"c.npz: C has 2 rows for 1 residuals\Z"):
         load_statespace(p)
+
+
+def test_save_statespace_refuses_names_and_shapes_that_do_not_fit(tmp_path):
+    """Three input names for a filter of ten inputs: refused at save time, and nothing is written."""
+    sys10 = control.ss(-np.eye(2), np.ones((2, 10)), np.ones((1, 2)), np.zeros((1, 10)))
+    out = tmp_path / "x.npz"
+    with pytest.raises(UsageError, match=r"3 input names for the filter's 10 inputs \(the columns of B\); give "
+                                         r"one name each"):
+        save_statespace(out, sys10, inputs=["a.y", "b.y", "c.y"])
+    with pytest.raises(UsageError, match=r"2 residual names for the filter's 1 residuals"):
+        save_statespace(out, sys10, inputs=[f"s{i}.y" for i in range(10)], residuals=["r1", "r2"])
+    with pytest.raises(UsageError, match=r"B has 9 columns for 10 inputs"):
+        save_statespace(out, A=-np.eye(2), B=np.ones((2, 9)), C=np.ones((1, 2)), D=np.zeros((1, 10)),
+                        inputs=[f"s{i}.y" for i in range(10)])
+    assert not out.exists()
+    save_statespace(out, sys10, inputs=[f"s{i}.y" for i in range(10)])
+    assert load_statespace(out).inputs == [f"s{i}.y" for i in range(10)]

@@ -280,12 +280,27 @@ def _read_mat73(path: Path) -> dict:
 
 def save_statespace(path: str | Path, sys=None, *, A=None, B=None, C=None, D=None, dt=None,
                     inputs: Sequence[str] = (), residuals: Sequence[str] = ()) -> Path:
-    """Write a filter as ``.npz``: a python-control ``StateSpace`` (``sys``) or the matrices and ``dt``."""
+    """Write a filter as ``.npz``: a python-control ``StateSpace`` (``sys``) or the matrices and ``dt``.
+
+    Raises :class:`~fes.errors.UsageError`, writing nothing, for matrices whose shapes disagree or a count of
+    ``inputs`` (or ``residuals``) names other than the filter's inputs (outputs)."""
     if sys is not None:
         A, B, C, D = sys.A, sys.B, sys.C, sys.D
         dt = sys.dt if dt is None else dt
     dt = 0.0 if dt is None or dt is False else (-1.0 if dt is True else float(dt))
     path = Path(path)
+    who = f"save_statespace({str(path)!r})"
+    if isinstance(inputs, str) or isinstance(residuals, str):
+        raise UsageError(f"{who}: inputs and residuals are lists of names, not one string")
+    if any(v is None for v in (A, B, C)):
+        raise UsageError(f"{who}: give a StateSpace (sys) or the matrices A, B and C")
+    filt = StateSpaceFilter(A, B, C, np.zeros((0, 0)) if D is None else D, None if dt == -1.0 else dt,
+                            inputs=list(inputs), residuals=list(residuals), source=who)  # (checks the shapes)
+    for what, names, count, of in (("input", inputs, filt.n_inputs, "columns of B"),
+                                   ("residual", residuals, filt.n_outputs, "rows of C")):
+        if names and len(names) != count:
+            raise UsageError(f"{who}: {len(names)} {what} name{'s' if len(names) != 1 else ''} for the filter's "
+                             f"{count} {what}s (the {of}); give one name each")
     arrays = {"A": np.asarray(A, float), "B": np.asarray(B, float), "C": np.asarray(C, float),
               "D": np.asarray(D if D is not None else np.zeros((np.shape(C)[0], np.shape(B)[1])), float),
               "Ts": np.asarray(dt)}
