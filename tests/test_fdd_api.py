@@ -690,3 +690,123 @@ def test_blocks_agree_with_the_fdd_catalogue(db):
     ss = graph.blocks["d_ss"]
     params = set(db.types["fdd.statespace"].parameters)
     assert params == set(StateSpaceDesignBlock.FIXED_PARAMETERS) | set(ss.design.settings)
+
+
+def _validate(tmp_path, capsys, name, body, *, shipped=False):
+    """``fes validate`` of the fixture (or the shipped database) and a file of ``body``: its exit code and
+    stderr, and the file."""
+    from fdd_support import CATALOGUE, FIXTURE
+
+    from fes.cli import main
+    from fes.db import shipped_database_dir
+
+    path = tmp_path / name
+    path.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+{body}
+</fesdb>
+""")
+    base = [str(shipped_database_dir())] if shipped else [str(CATALOGUE), str(FIXTURE)]
+    code = main(["validate", *base, str(path)])
+    return code, capsys.readouterr().err, path
+
+
+def test_validate_refuses_a_design_record_no_scenario_flies_whose_design_cannot_be_made(tmp_path, capsys):
+    """A plugin file that is not there, a class misspelt: refused at the plugin parameter's line, once, though no
+    scenario flies the record (the assembly never sees it)."""
+    from fdd_support import DESIGNS
+
+    code, err, path = _validate(tmp_path, capsys, "unmade.xml", f"""  <table name="unmade">
+    <record id="d_nofile" type="fdd.design">
+      <parameter name="plugin" value="no_such_file.py:TrackingMonitor"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+    <record id="d_noclass" type="fdd.design">
+      <parameter name="plugin" value="{DESIGNS}:TrakingMonitor"/>
+    </record>
+  </table>""")
+    assert code == 2
+    assert (f"{path}:5:7: design record 'd_nofile': design no_such_file.py:TrackingMonitor: no such file "
+            f"'{tmp_path / 'no_such_file.py'}'") in err, err
+    assert f"{path}:9:7: design record 'd_noclass': design '{DESIGNS}:TrakingMonitor': " in err, err
+    assert "has no 'TrakingMonitor'; designs in it: " in err and "TrackingMonitor" in err
+    assert err.count("record 'd_nofile'") == 1 and err.count("record 'd_noclass'") == 1
+    assert "fes validate: 4 problems" in err  # (and the fixture's own two)
+
+
+def test_validate_refuses_a_parameter_of_a_design_type_that_is_no_setting_of_its_design(tmp_path, capsys):
+    """'threshhold' misspelt in the type and the record: refused at the record's line, with the design's settings,
+    as check-design and the assembly word it."""
+    from fdd_support import DESIGNS
+
+    code, err, path = _validate(tmp_path, capsys, "typo.xml", f"""  <catalogue>
+    <type name="fdd.design.typo_monitor">
+      <parameter name="plugin" kind="text" default="{DESIGNS}:TrackingMonitor"/>
+      <parameter name="threshhold" default="0.05"/>
+      <input name="in*"/>
+      <output name="residuals" shape="n_res" feedthrough="in*"/>
+      <output name="alarms" shape="n_alarm" feedthrough="in*"/>
+      <output name="failed" feedthrough="in*"/>
+      <role name="bus"/>
+    </type>
+  </catalogue>
+  <table name="typo">
+    <record id="d_typo" type="fdd.design.typo_monitor">
+      <parameter name="threshhold" value="0.04"/>
+      <link role="bus" to="bus_fixture"/>
+    </record>
+  </table>""")
+    assert code == 2
+    assert (f"{path}:16:7: design record 'd_typo' gives 'threshhold', which design 'tracking_monitor' 1.2 does "
+            "not declare; its settings: threshold, confirmation_time, time_constant") in err, err
+    assert err.count("gives 'threshhold'") == 1
+
+
+STATESPACE = """  <table name="filters">
+    <record id="{rid}" type="fdd.statespace">
+      <parameter name="file" value="{file}"/>
+      <parameter name="sample_time" value="0.02" unit="s"/>
+      <parameter name="inputs" value="fcl.ail_li_cmd"/>
+      <parameter name="threshold" value="0.05"/>
+{extra}
+    </record>
+  </table>"""
+
+
+def _filter(tmp_path, a, dt=0.0):
+    from fes.fdd.statespace import save_statespace
+
+    return save_statespace(tmp_path / f"f{len(list(tmp_path.glob('*.npz')))}.npz", A=[[a]], B=[[1.0]],
+                           C=[[1.0]], D=[[0.0]], dt=dt).name
+
+
+@pytest.mark.parametrize("extra, line, message", [
+    ('      <parameter name="alarm_classes" value="jam.act_ail_lii"/>', 9,
+     "design record 'ss_x': alarm class jam.act_ail_lii: no record 'act_ail_lii' in the database; did you mean "
+     "'act_ail_li'"),
+    ('      <parameter name="residual_units" value="degs"/>', 9,
+     "design record 'ss_x': design 'ss_x': residual unit 'degs' is not in the unit vocabulary"),
+])
+def test_validate_refuses_a_state_space_record_check_design_fails(tmp_path, capsys, extra, line, message):
+    """An alarm class on no record, a residual unit not in the vocabulary: refused at the parameter's line."""
+    code, err, path = _validate(tmp_path, capsys, "ss.xml", STATESPACE.format(
+        rid="ss_x", file=_filter(tmp_path, -1.0), extra=extra), shipped=True)
+    assert code == 2 and f"{path}:{line}:7: {message}" in err, err
+    assert "fes validate: 1 problem\n" in err
+
+
+def test_validate_refuses_an_unstable_filter_as_check_design_fails_it(tmp_path, capsys):
+    """A continuous pole at +0.5 (1.01005 at 0.02 s) and a discrete one at 1.01 are refused, as check-design's
+    filter stability check fails them; an integrator (on the boundary) is check-design's note, not a refusal,
+    and a stable filter passes."""
+    body = "\n".join(STATESPACE.format(rid=rid, file=_filter(tmp_path, a, dt), extra=extra).replace(
+        '<table name="filters">', f'<table name="t_{rid}">')
+        for rid, a, dt, extra in (("ss_rhp", 0.5, 0.0, ""), ("ss_disc", 1.01, 0.02, ""),
+                                  ("ss_integ", 1.0, 0.02, '      <parameter name="initial" value="zero"/>'),
+                                  ("ss_ok", -2.0, 0.0, "")))
+    code, err, path = _validate(tmp_path, capsys, "ss.xml", body, shipped=True)
+    assert code == 2
+    grow = "in modulus, outside the unit circle: its residuals grow without bound (at its sample time, 0.02 s)"
+    assert f"{path}:4:5: design record 'ss_rhp': the filter's largest eigenvalue is 1.01005 {grow}" in err, err
+    assert f"{path}:13:5: design record 'ss_disc': the filter's largest eigenvalue is 1.01 {grow}" in err, err
+    assert "ss_integ" not in err and "ss_ok" not in err and "fes validate: 2 problems" in err

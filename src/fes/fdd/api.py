@@ -562,39 +562,89 @@ def record_design(rec) -> Design:
     return block_class(rec.type).make_design(params, SimpleNamespace(name=rec.id, location=rec.location))
 
 
+def undeclared_settings(record_id: str, design: Design, unknown: Sequence[str]) -> str:
+    """What the assembly and ``fes validate`` say of a design record that gives settings its design does not
+    declare."""
+    known = ", ".join(design.settings) or "(none)"
+    return (f"design record {record_id!r} gives {', '.join(repr(u) for u in unknown)}, which design "
+            f"{design.name!r} {design.version} does not declare; its settings: {known}")
+
+
 def setting_problems(db) -> list[Problem]:
-    """What ``fes validate`` finds wrong with the database's design records against their designs: settings out
-    of their designs' bounds (:func:`record_setting_problems`), and inputs that the bus the record links does not
-    carry or marks unreadable. A design that cannot be made is the assembly's to report (and, for a state-space
-    design's filter file, :func:`fes.fdd.statespace.record_problems`)."""
+    """What ``fes validate`` finds wrong with the database's design records against their designs, whether or
+    not a scenario flies them: a design that cannot be made (a plugin file or class that is not there; a
+    state-space record's filter file is :func:`fes.fdd.statespace.record_problems`'s), its declarations
+    (:func:`declaration_problems`), parameters that are no setting of the design, settings out of their
+    designs' bounds (:func:`record_setting_problems`), alarm classes whose target is no record of the database,
+    an unstable state-space filter (as ``fes check-design`` fails them), and inputs that the bus the record
+    links does not carry or marks unreadable."""
     from ..graph.block import block_class
     from .bus import BUS_TYPE, Bus
+    from .conformance import alarm_vocabulary, missing_targets, unstable_message
+    from .statespace import StateSpaceDesign, StateSpaceDesignBlock, stability
 
     out = []
+    targets: list = []  # (the database's alarm targets, found once a design has an alarm class with a target)
     for rec in db.records.values():
         cls = block_class(rec.type)
         if cls is None or not issubclass(cls, DesignBlock):
             continue
         buses = [link.to for link in rec.role_links("bus") if link.to in db and db[link.to].type == BUS_TYPE]
-        if set(rec.parameters) <= set(cls.FIXED_PARAMETERS) and not buses:
-            continue  # (no setting given, no bus named: nothing to hold against the design)
         try:
             design = record_design(rec)
-        except FesError:
+        except FesError as exc:
+            if not issubclass(cls, StateSpaceDesignBlock):  # (record_problems reports a filter file's)
+                out.extend(_unmade(rec, exc))
             continue
         try:
-            if not declaration_problems(design):
-                out.extend(record_setting_problems(rec, design))
-                if buses:
-                    try:
-                        bus = Bus.from_record(db[buses[0]])
-                    except FesError:  # (the bus record's own problems are the loader's and the assembly's)
-                        continue
-                    out.extend(Problem(rec.location, why, "bus")
-                               for why in bus.refusals(design.name, rec.id, design.inputs))
+            declared = declaration_problems(design)
+            if declared:
+                units = rec.parameters.get("residual_units")
+                at_units = units.location if units is not None and units.origin != "default" else None
+                out.extend(Problem((at_units if at_units and ("residual unit" in p or "residual_units" in p) else None) or rec.location,
+                                   f"design record {rec.id!r}: {p}", "design") for p in declared)
+                continue
+            fixed = set(cls.FIXED_PARAMETERS)
+            unknown = [name for name in rec.parameters if name not in fixed and name not in design.settings]
+            for name in unknown:
+                p = rec.parameters[name]
+                out.append(Problem(p.location or rec.location, undeclared_settings(rec.id, design, [name]),
+                                   "parameter"))
+            out.extend(record_setting_problems(rec, design))
+            if any(a.target for a in design.alarm_classes):
+                if not targets:
+                    targets.append(alarm_vocabulary(db)[1])
+                given = rec.parameters.get("alarm_classes")
+                where = given.location if given is not None and given.origin != "default" else rec.location
+                out.extend(Problem(where or rec.location, f"design record {rec.id!r}: alarm class {why}", "alarm")
+                           for why in missing_targets(design, targets[0]))
+            if isinstance(design, StateSpaceDesign):
+                verdict, radius = stability(design.filter)
+                if verdict == "unstable":
+                    out.append(Problem(rec.location, f"design record {rec.id!r}: {unstable_message(radius)} "
+                                       f"(at its sample time, {design.sample_time:g} s)", "stability"))
+            if buses:
+                try:
+                    bus = Bus.from_record(db[buses[0]])
+                except FesError:  # (the bus record's own problems are the loader's and the assembly's)
+                    continue
+                out.extend(Problem(rec.location, why, "bus")
+                           for why in bus.refusals(design.name, rec.id, design.inputs))
         finally:
             design.close()
     return out
+
+
+def _unmade(rec, exc: FesError) -> list[Problem]:
+    """The problems of a design record whose design cannot be made, at its ``plugin`` parameter's line where the
+    record gives one, each once."""
+    plugin = rec.parameters.get("plugin")
+    where = plugin.location if plugin is not None and plugin.origin != "default" and plugin.location else \
+        rec.location
+    messages = [p.message for p in exc.problems] if getattr(exc, "problems", None) else [exc.message]
+    prefix = f"design record {rec.id!r}"
+    return [Problem(where, m if m.startswith(prefix) else f"{prefix}: {m}", "design")
+            for m in dict.fromkeys(messages)]
 
 
 # -- running a design ---------------------------------------------------------------------------------------
@@ -825,10 +875,7 @@ class DesignBlock(Block):
         given = {k: v for k, v in params.items() if k not in self.FIXED_PARAMETERS}
         unknown = sorted(set(given) - set(design.settings))
         if unknown:
-            known = ", ".join(design.settings) or "(none)"
-            raise AssemblyError.single(
-                f"design record {self.name!r} gives {', '.join(repr(u) for u in unknown)}, which design "
-                f"{design.name!r} {design.version} does not declare; its settings: {known}")
+            raise AssemblyError.single(undeclared_settings(self.name, design, unknown))
         out: dict[str, np.ndarray] = {}
         for k, spec in design.settings.items():
             if k in given:

@@ -421,30 +421,42 @@ def _filter_stability(report, design) -> None:
     """A state-space design's filter (discrete, at the design's sample time): an eigenvalue outside the unit
     circle makes its residuals grow without bound, whatever the inputs (a FAIL); one on it (an integrator) lets
     them drift (noted)."""
-    from .statespace import StateSpaceDesign
+    from .statespace import StateSpaceDesign, stability
 
     if not isinstance(design, StateSpaceDesign) or not design.filter.n_states:
         return
-    radius = float(np.max(np.abs(np.linalg.eigvals(design.filter.A))))
-    if radius > 1.0 + 1e-9:
-        report.add("filter stability", FAIL, f"the filter's largest eigenvalue is {radius:.6g} in modulus, outside "
-                   "the unit circle: its residuals grow without bound")
-    elif radius > 1.0 - 1e-9:
+    verdict, radius = stability(design.filter)
+    if verdict == "unstable":
+        report.add("filter stability", FAIL, unstable_message(radius))
+    elif verdict == "marginal":
         report.add("filter stability", INFO, "an eigenvalue on the unit circle (an integrator): its residuals may "
                    "drift with the inputs' offsets")
     else:
         report.add("filter stability", PASS, f"eigenvalues within the unit circle (largest modulus {radius:.4g})")
 
 
+def unstable_message(radius: float) -> str:
+    """What check-design and validate say of an unstable filter (:func:`fes.fdd.statespace.stability`)."""
+    return (f"the filter's largest eigenvalue is {radius:.6g} in modulus, outside the unit circle: its residuals "
+            "grow without bound")
+
+
+def missing_targets(design, targets) -> list[str]:
+    """The design's alarm classes whose target is no record of the database (``targets``, :func:`alarm_vocabulary`;
+    None: nothing known), each as ``jam.act_ail_lii: no record 'act_ail_lii' in the database; did you mean ...``."""
+    if targets is None:
+        return []
+    return [f"{a.name}: no record {a.target!r} in the database" + suggest(a.target, targets)
+            for a in design.alarm_classes if a.target and a.target not in targets]
+
+
 def _alarm_classes(report, design, words, targets) -> None:
     """An alarm class on a record the database does not have fails (a typo: no fault is ever isolated to it);
     one whose fault word names no fault mode of the database is noted: its alarms detect, but none counts as a
     correct isolation (a class of the design's own, or a typo)."""
-    no_target = [a.name for a in design.alarm_classes if a.target and targets is not None and a.target not in targets]
+    no_target = missing_targets(design, targets)
     if no_target:
-        report.add("alarm classes", FAIL, "; ".join(
-            f"{n}: no record {n.partition('.')[2]!r} in the database" + suggest(n.partition(".")[2], targets)
-            for n in no_target))
+        report.add("alarm classes", FAIL, "; ".join(no_target))
         return
     odd = [a.name for a in design.alarm_classes if a.fault not in words]
     if odd:

@@ -131,6 +131,20 @@ class StateSpaceFilter:
         return replace(self, A=Ad, B=Bd, C=Cd, D=Dd, dt=float(sample_time))
 
 
+def stability(filt: StateSpaceFilter) -> tuple[str, float]:
+    """A discrete filter's stability: ``("unstable", radius)`` for an eigenvalue of A outside the unit circle
+    (its residuals grow without bound, whatever the inputs), ``("marginal", radius)`` for one on it (an
+    integrator: its residuals may drift with the inputs' offsets), else ``("stable", radius)``; the radius is
+    the largest eigenvalue's modulus (0 for a filter without states). What ``fes check-design`` fails and
+    ``fes validate`` refuses alike."""
+    if not filt.n_states:
+        return "stable", 0.0
+    radius = float(np.max(np.abs(np.linalg.eigvals(filt.A))))
+    if radius > 1.0 + 1e-9:
+        return "unstable", radius
+    return ("marginal" if radius > 1.0 - 1e-9 else "stable"), radius
+
+
 def _agreed(*votes: list[int]) -> int:
     """The count most of ``votes`` give (each a list of none or one count, the first's on a tie), or 0."""
     counts = [v[0] for v in votes if v]
