@@ -343,3 +343,30 @@ def test_save_statespace_refuses_names_and_shapes_that_do_not_fit(tmp_path):
     assert not out.exists()
     save_statespace(out, sys10, inputs=[f"s{i}.y" for i in range(10)])
     assert load_statespace(out).inputs == [f"s{i}.y" for i in range(10)]
+
+
+def test_validate_refuses_a_threshold_with_a_unit_once_not_the_defaults_it_would_size(tmp_path, capsys):
+    """``threshold value="3" unit="deg/s"``: the threshold is refused (a bare number in the residual's SI unit),
+    and the defaults of gain and drift, which its count of values would have sized, say nothing more."""
+    from fes.cli import main
+    from fes.db import shipped_database_dir
+
+    save_statespace(tmp_path / "f.npz", A=[[-1.0]], B=[[1.0]], C=[[1.0]], D=[[0.0]], dt=0.0,
+                    inputs=["fcl.ail_li_cmd"])
+    path = tmp_path / "unit.xml"
+    path.write_text("""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="unit">
+    <record id="ss_unit" type="fdd.statespace">
+      <parameter name="file" value="f.npz"/>
+      <parameter name="sample_time" value="0.02" unit="s"/>
+      <parameter name="threshold" value="3" unit="deg/s"/>
+    </record>
+  </table>
+</fesdb>
+""")
+    assert main(["validate", str(shipped_database_dir()), str(path)]) == 2
+    err = capsys.readouterr().err
+    assert (f"{path}:7:51: ss_unit.threshold: unit 'deg/s' measures angular rate, but 'threshold' of "
+            "fdd.statespace is dimensionless") in err, err
+    assert "cannot size the default" not in err and "fes validate: 1 problem\n" in err

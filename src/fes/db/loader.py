@@ -235,6 +235,9 @@ class _Builder:
                 if not isinstance(value, str) and spec.shape:
                     if value.ndim == 0:  # a number filling the shape, once the record fixes its sizes
                         unknown = [s for s in spec.shape if isinstance(s, str) and s not in sizes]
+                        if unknown and any(f"{rid}.{q}" in self.failed and unknown[0] in rt.parameters[q].shape
+                                           for q in given if q in rt.parameters and rt.parameters[q].shape):
+                            continue  # (a parameter that would have fixed the size was refused, and said so)
                         if unknown:
                             self.add(record.location, f"{rid}.{name}: cannot size the default: size "
                                      f"{unknown[0]!r} is not fixed by the record's other parameters; give {name!r}",
