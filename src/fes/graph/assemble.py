@@ -270,6 +270,28 @@ def scenario_problems(db: Database) -> list[Problem]:
     return problems
 
 
+def _block_problems(exc: FesError, rec: Record) -> list[Problem]:
+    """The problems of the error a block's constructor raised, each where it lies: one located in another
+    record (a fault attached to the block, a record it reads) keeps that record's file and line, and names the
+    block where its message does not; one without a location (a parameter of the block's own) is the block's
+    record's."""
+    own = f"record {rec.id!r} ({rec.type})"
+    problems = getattr(exc, "problems", None)
+    if problems is None:  # a plain FesError, perhaps at a place of its own
+        problems = [Problem(exc.location or Location(), exc.message, "parameter")]
+    if all(p.location == Location() for p in problems):
+        return [Problem(rec.location, f"{own}: {exc.message}", "parameter")]
+    out = []
+    for p in problems:
+        if p.location == Location():
+            out.append(Problem(rec.location, f"{own}: {p.message}", p.code))
+        elif repr(rec.id) in p.message:
+            out.append(p)
+        else:
+            out.append(Problem(p.location, f"{p.message} (in {own}, {rec.location})", p.code))
+    return out
+
+
 def fault_type_problem(rec: Record) -> str | None:
     """Why a ``fault.*`` record cannot fly (its type is neither a mode the actuators' and sensors' models
     compute, :data:`fes.systems.faults.FAULT_MODES`, nor a block's, a plugin's), or None."""
@@ -443,7 +465,7 @@ def assemble(
         try:
             block: Block = block_class(rec.type)(_params(rec, values, n), ctx)
         except FesError as exc:
-            problems.add(rec.location, f"record {rid!r} ({rec.type}): {exc.message}", "parameter")
+            problems.extend(_block_problems(exc, rec))
             continue
         except Exception as exc:  # a plugin's block: its file and line (in FES's own, a bug with its traceback)
             if not from_user_code(exc):

@@ -155,6 +155,8 @@ class Injection:
     values: dict[str, np.ndarray]
     texts: dict[str, str]
     location: Location | None = None
+    #: the block it is attached to, as messages name it (``'act_rud' (actuator.servo)``), or ""
+    target: str = ""
     #: per sample period, the earliest time at which the fault acts in some run (see :meth:`started`)
     _first: dict = field(default_factory=dict, repr=False)
 
@@ -189,8 +191,12 @@ class Injection:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.values[name]
 
-    def error(self, message: str) -> FaultError:
-        return FaultError.single(f"fault {self.record_id!r} ({self.type_name}): {message}", self.location, "fault")
+    def error(self, message: str, location: Location | None = None) -> FaultError:
+        """A :class:`FaultError` at the fault record's line (or ``location``, one of its parameters'), naming
+        the fault and the block it is attached to."""
+        on = f" on {self.target}" if self.target else ""
+        return FaultError.single(f"fault {self.record_id!r} ({self.type_name}){on}: {message}",
+                                 location or self.location, "fault")
 
 
 def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode], str | None]) -> list[Injection]:
@@ -215,12 +221,14 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
     """
     out = []
     n = block.n_runs
+    target = f"{block.name!r} ({block.type_name})"
     for att in attachments:
         rec = att.record
         mode = FAULT_MODES.get(rec.type)
         if mode is None:
             if rec.type.startswith("fault."):
-                raise FaultError.single(f"fault {rec.id!r} has type {rec.type!r}, which no fault model implements; "
+                raise FaultError.single(f"fault {rec.id!r} on {target} has type {rec.type!r}, which no fault model "
+                                        f"implements; "
                                         f"known: {', '.join(sorted(FAULT_MODES))}", rec.location, "fault")
             continue  # another kind of attachment (an FDD setting): not ours
         why = accepts(mode)
@@ -232,7 +240,7 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
         texts: dict[str, str] = {}
         for name in ("onset", "enable", *mode.parameters):
             if name not in params:
-                raise FaultError.single(f"fault {rec.id!r} ({rec.type}) lacks the parameter {name!r}", rec.location,
+                raise FaultError.single(f"fault {rec.id!r} ({rec.type}) on {target} lacks the parameter {name!r}", rec.location,
                                         "fault")
             v = params[name]
             if isinstance(v, str):
@@ -242,24 +250,24 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
             if a.ndim == 0:
                 a = np.full(n, float(a))
             if a.ndim != 1:
-                raise FaultError.single(f"fault {rec.id!r}: parameter {name!r} must be a scalar per run",
+                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} must be a scalar per run",
                                         rec.location, "fault")
             a = np.broadcast_to(a, (n,)) if a.shape[0] == 1 else a
             if a.shape[0] != n:
-                raise FaultError.single(f"fault {rec.id!r}: parameter {name!r} has {a.shape[0]} rows, expected "
+                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} has {a.shape[0]} rows, expected "
                                         f"one per run ({n})", rec.location, "fault")
             if not np.all(np.isfinite(a)):
-                raise FaultError.single(f"fault {rec.id!r}: parameter {name!r} must be finite", rec.location,
+                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} must be finite", rec.location,
                                         "fault")
             values[name] = np.ascontiguousarray(a, dtype=float)
         enable = values.pop("enable")
         if not np.all((enable == 0) | (enable == 1)):
-            raise FaultError.single(f"fault {rec.id!r}: enable must be 0 or 1 in every run (a choice of 0 and 1 "
+            raise FaultError.single(f"fault {rec.id!r} on {target}: enable must be 0 or 1 in every run (a choice of 0 and 1 "
                                     "mixes faulty and healthy runs)", rec.location, "fault")
         onset = values.pop("onset")
         if np.any(onset < 0):
-            raise FaultError.single(f"fault {rec.id!r}: onset must be >= 0 s", rec.location, "fault")
-        inj = Injection(rec.id, rec.type, mode, onset, enable == 1, values, texts, rec.location)
+            raise FaultError.single(f"fault {rec.id!r} on {target}: onset must be >= 0 s", rec.location, "fault")
+        inj = Injection(rec.id, rec.type, mode, onset, enable == 1, values, texts, rec.location, target)
         _check_values(inj)
         out.append(inj)
     return out

@@ -1,0 +1,50 @@
+"""What a user sees when a scenario fails to assemble: the record at fault leads with its file and line (a fault
+attached to an actuator, not the actuator)."""
+
+from fes.cli import main
+from fes.db import shipped_database_dir
+
+
+def _overlay(tmp_path, records: str) -> tuple[list[str], str]:
+    path = tmp_path / "mine.xml"
+    path.write_text(f'''<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+  <table name="mine">
+{records}
+  </table>
+</fesdb>
+''', encoding="utf-8")
+    return ["--db", str(shipped_database_dir()), "--db", str(path)], str(path)
+
+
+def _line(path: str, text: str) -> int:
+    lines = open(path, encoding="utf-8").read().splitlines()
+    return next(i for i, line in enumerate(lines, 1) if text in line)
+
+
+def _simulate(tmp_path, capsys, db, scenario="sc_mine") -> str:
+    out = tmp_path / "x.h5"
+    assert main(["simulate", scenario, *db, "-o", str(out)]) == 2
+    assert not out.exists()
+    return capsys.readouterr().err
+
+
+def test_a_fault_its_actuator_refuses_is_blamed_at_the_fault_s_line(tmp_path, capsys):
+    db, path = _overlay(tmp_path, '''
+    <record id="f_rud_jam_big" type="fault.actuator.solid_jam">
+      <parameter name="onset" value="6" unit="s"/>
+      <parameter name="jam_at" value="position"/>
+      <parameter name="position" value="40" unit="deg"/>
+      <link role="target" to="act_rud"/>
+    </record>
+    <record id="sc_mine" type="scenario">
+      <parameter name="duration" value="15" unit="s"/>
+      <link role="extends" to="sc_base_lateral_calm"/>
+      <link role="member" to="f_rud_jam_big"/>
+      <link role="requirement" to="req_jamming"/>
+    </record>''')
+    err = _simulate(tmp_path, capsys, db)
+    line = _line(path, 'id="f_rud_jam_big"')
+    assert err.startswith(f"fes simulate: {path}:{line}:5: fault 'f_rud_jam_big' (fault.actuator.solid_jam) on "
+                          "'act_rud' (actuator.servo): position is outside the actuator's position limits"), err
+    assert "actuators.xml" not in err
