@@ -1,5 +1,5 @@
 """What a user sees when a scenario fails to assemble: the record at fault leads with its file and line (a fault
-attached to an actuator, not the actuator)."""
+attached to an actuator, not the actuator; the scenario whose base step a block's sample time does not divide)."""
 
 from fes.cli import main
 from fes.db import shipped_database_dir
@@ -48,3 +48,35 @@ def test_a_fault_its_actuator_refuses_is_blamed_at_the_fault_s_line(tmp_path, ca
     assert err.startswith(f"fes simulate: {path}:{line}:5: fault 'f_rud_jam_big' (fault.actuator.solid_jam) on "
                           "'act_rud' (actuator.servo): position is outside the actuator's position limits"), err
     assert "actuators.xml" not in err
+
+
+def test_a_base_step_a_sample_time_does_not_divide_names_the_scenario_and_its_line(tmp_path, capsys):
+    db, path = _overlay(tmp_path, '''
+    <record id="sc_mine" type="scenario">
+      <parameter name="duration" value="15" unit="s"/>
+      <parameter name="base_step" value="0.015" unit="s"/>
+      <link role="extends" to="sc_base_lateral_calm"/>
+      <link role="requirement" to="req_jamming"/>
+    </record>''')
+    err = _simulate(tmp_path, capsys, db)
+    line = _line(path, 'name="base_step"')
+    assert "parameter 'sample_time': must be 0 (the base step) or a positive integer multiple of the base step " \
+        f"0.015 s (scenario 'sc_mine', {path}:{line}:7), got 0.02 s" in err, err
+
+
+def test_a_base_step_of_a_base_scenario_names_the_base(tmp_path, capsys):
+    """The base step a scenario inherits is blamed where it is written: in the scenario it extends."""
+    db, path = _overlay(tmp_path, '''
+    <record id="sc_mine_base" type="scenario">
+      <parameter name="abstract" value="1"/>
+      <parameter name="base_step" value="0.015" unit="s"/>
+      <link role="extends" to="sc_base_lateral_calm"/>
+    </record>
+    <record id="sc_mine" type="scenario">
+      <parameter name="duration" value="15" unit="s"/>
+      <link role="extends" to="sc_mine_base"/>
+      <link role="requirement" to="req_jamming"/>
+    </record>''')
+    err = _simulate(tmp_path, capsys, db)
+    line = _line(path, 'name="base_step"')
+    assert f"(scenario 'sc_mine_base', {path}:{line}:7)" in err, err

@@ -195,6 +195,17 @@ def test_structural_errors_are_all_reported():
     assert "sample time 0.015 s of 's' is not a positive integer multiple of the base step 0.01 s" in msg
 
 
+def test_a_sample_time_the_base_step_does_not_divide_names_where_the_base_step_was_set():
+    g = Graph(0.01, base_step_origin="scenario 'sc_x', mine.xml:4:7")
+    g.add(Integrator(Params(), ctx("i")))
+    g.add(Sampler(Params(), ctx("s"), period=0.015))
+    g.connect("i.y", "s.u")
+    g.connect("s.y", "i.u")
+    with pytest.raises(AssemblyError) as e:
+        Engine(g)
+    assert "of the base step 0.01 s (scenario 'sc_x', mine.xml:4:7)" in str(e.value)
+
+
 def test_shape_mismatch_reported():
     class Vec(Block):
         type_name = "t.vec"

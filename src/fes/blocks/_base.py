@@ -130,9 +130,10 @@ def sample_time(block: Block, name: str = "sample_time") -> float:
         return h
     ratio = ts / h
     if ts < 0 or round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
+        origin = getattr(block.ctx, "base_step_origin", "")  # the scenario's line: the edit at fault may be there
         raise ParameterError(
-            block, name, f"must be 0 (the base step) or a positive integer multiple of the base step {h:g} s, "
-            f"got {ts:g} s"
+            block, name, f"must be 0 (the base step) or a positive integer multiple of the base step {h:g} s"
+            f"{f' ({origin})' if origin else ''}, got {ts:g} s"
         )
     return round(ratio) * h
 

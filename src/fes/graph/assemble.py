@@ -54,10 +54,19 @@ class Scenario:
     rewires: dict[tuple[str, str], str]
     initial: str | None
     location: Location
+    #: for each parameter, the scenario record of the chain that set it and its line, as messages name it
+    #: (``scenario 'sc_x', fesdb/scenarios.xml:89:7``; a catalogue default: ``scenario 'sc_x', the
+    #: catalogue's default``)
+    origins: dict[str, str] = field(default_factory=dict)
 
     @property
     def base_step(self) -> float:
         return float(np.asarray(self.parameters["base_step"]))
+
+    @property
+    def base_step_origin(self) -> str:
+        """Where the base step was set (see :attr:`origins`), or ""."""
+        return self.origins.get("base_step", "")
 
     @property
     def duration(self) -> float:
@@ -197,11 +206,14 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
     parameters: dict[str, object] = {}
     rewires: dict[tuple[str, str], str] = {}
     initial = None
+    origins: dict[str, str] = {}
     for r in reversed(chain):  # base first, so the child's settings win
         for name, p in r.parameters.items():
             if p.origin == "default" and name in parameters:
                 continue  # a catalogue default of the child does not override what a parent gives
             parameters[name] = p.value
+            where = "the catalogue's default" if p.origin == "default" or not p.location.line else str(p.location)
+            origins[name] = f"scenario {r.id!r}, {where}"
         for link in r.links:
             if link.role == "member":
                 for m in _expand_member(db, link.to, link.location, []):
@@ -212,7 +224,7 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
             elif link.port is not None and "." in link.port:
                 blk, port = link.port.rsplit(".", 1)
                 rewires[(blk, port)] = link.to
-    return Scenario(scenario_id, record, members, parameters, rewires, initial, record.location)
+    return Scenario(scenario_id, record, members, parameters, rewires, initial, record.location, origins)
 
 
 def scenario_problems(db: Database) -> list[Problem]:
@@ -455,13 +467,14 @@ def assemble(
                 out.setdefault(link.role, []).append(Attachment(target, _params(target, values, n)))
         return out
 
-    graph = Graph(base_step=scenario.base_step)
+    graph = Graph(base_step=scenario.base_step, base_step_origin=scenario.base_step_origin)
     mismatched: set[str] = set()  # types whose class's ports are not the catalogue's: said once
     for rid in block_ids:
         rec = db[rid]
         ctx = BlockContext(name=rid, n_runs=n, base_step=scenario.base_step, seed=seed, run_indices=runs,
                            operating_point=op, attachments=attachments.get(rid, []), noise=noise, quiet=quiet,
-                           linked=linked_of(rec), location=rec.location)
+                           linked=linked_of(rec), location=rec.location,
+                           base_step_origin=scenario.base_step_origin)
         try:
             block: Block = block_class(rec.type)(_params(rec, values, n), ctx)
         except FesError as exc:

@@ -257,6 +257,9 @@ class BlockContext:
     quiet: np.ndarray | None = None
     #: where the block's record is (file, line): relative file paths in the record are taken from its folder
     location: Any = None
+    #: where the base step was set, for messages that blame it (``scenario 'sc_x', fesdb/scenarios.xml:89:7``),
+    #: or ""
+    base_step_origin: str = ""
 
     def streams(self, purpose: str) -> RunStreams:
         """Per-run random generators for the stream ``<block name>.<purpose>``."""

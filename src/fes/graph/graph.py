@@ -37,6 +37,8 @@ class Graph:
     wires: dict[tuple[str, str], tuple[str, str]] = field(default_factory=dict)
     #: where each block and wire came from, for error messages (record locations in the database)
     locations: dict[str, Location] = field(default_factory=dict)
+    #: where the base step was set (``scenario 'sc_x', FILE:LINE``), named where it is blamed, or ""
+    base_step_origin: str = ""
     _duplicate_wires: list[tuple[tuple[str, str], tuple[str, str]]] = field(default_factory=list, repr=False)
 
     def __post_init__(self):
@@ -132,7 +134,8 @@ class Graph:
                     problems.add(
                         self._where(name),
                         f"sample time {block.sample_time:g} s of {name!r} is not a positive integer multiple of "
-                        f"the base step {self.base_step:g} s",
+                        f"the base step {self.base_step:g} s"
+                        + (f" ({self.base_step_origin})" if self.base_step_origin else ""),
                         "rate",
                     )
         problems.raise_if_any(AssemblyError)
