@@ -52,7 +52,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..errors import AssemblyError, Location
+from ..errors import AssemblyError, Location, Problem
 from ..graph.block import Block
 
 #: the quantities a sensor measures, as dimensions of the unit vocabulary
@@ -269,6 +269,7 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
             raise FaultError.single(f"fault {rec.id!r} on {target}: onset must be >= 0 s", rec.location, "fault")
         inj = Injection(rec.id, rec.type, mode, onset, enable == 1, values, texts, rec.location, target)
         _check_values(inj)
+        _check_nyquist(inj, rec, block.ctx.base_step)
         out.append(inj)
     return out
 
@@ -294,6 +295,50 @@ def _check_values(inj: Injection) -> None:
         raise inj.error(f"jam_at must be 'onset' or 'position', got {inj.texts.get('jam_at')!r}")
     if e in ("ofc_liquid", "ofc_solid") and inj.texts.get("location") not in ("sensor", "current"):
         raise inj.error(f"location must be 'sensor' or 'current', got {inj.texts.get('location')!r}")
+
+
+def _nyquist_text(frequency: float, base_step: float) -> str:
+    return (f"frequency {frequency:g} Hz is at or above the Nyquist frequency of the base step "
+            f"({0.5 / base_step:g} Hz at {base_step:g} s): it would be sampled as a slower oscillation (aliasing)")
+
+
+def _check_nyquist(inj: Injection, rec, base_step: float) -> None:
+    """An oscillation (an OFC, a sensor oscillation) at or above the Nyquist frequency of the base step would
+    be sampled into a slower one (aliasing): refused at the record's ``frequency`` line."""
+    if "frequency" not in inj.values or not base_step > 0:
+        return
+    f = inj["frequency"]
+    bad = f >= 0.5 / base_step * (1 - 1e-12)
+    if np.any(bad):
+        p = rec.parameters.get("frequency") if hasattr(rec, "parameters") else None
+        where = p.location if p is not None and p.location.line else None
+        first = int(np.flatnonzero(bad)[0])
+        text = _nyquist_text(float(f[first]), base_step)
+        if not np.all(f == f[0]):
+            text = text.replace(" Hz is", f" Hz (run {first} of the batch) is", 1)
+        raise inj.error(text, where)
+
+
+def nyquist_problem(rec, base_step: float, scenario_id: str = "") -> Problem | None:
+    """Why an oscillatory fault record (one with a ``frequency``) cannot fly at ``base_step`` (s): its nominal
+    frequency, or the highest its draws may take (the ``high`` of a uniform or truncated normal, the largest
+    of a choice), at or above the Nyquist frequency; at the ``frequency`` line; None if it can. For a check
+    of a whole database (``fes validate``), which builds no block."""
+    p = rec.parameters.get("frequency")
+    if p is None or p.is_text or not base_step > 0:
+        return None
+    top = float(np.max(np.asarray(p.value, dtype=float)))
+    drawn = ""
+    unc = p.uncertainty
+    if unc is not None and ("high" in unc.args or unc.distribution == "choice"):
+        high = float(np.max(unc.args["high" if "high" in unc.args else "values"]))
+        if high > top:
+            top, drawn = high, f" (the highest its draws take; nominal {float(np.max(p.value)):g} Hz)"
+    if top < 0.5 / base_step * (1 - 1e-12):
+        return None
+    text = _nyquist_text(top, base_step).replace(" Hz is", f" Hz{drawn} is", 1)
+    who = f"scenario {scenario_id!r}: " if scenario_id else ""
+    return Problem(p.location, f"{who}fault {rec.id!r} ({rec.type}): {text}", "nyquist")
 
 
 # -- the signal faults of one measured signal ---------------------------------------------------------------
