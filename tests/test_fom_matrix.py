@@ -17,7 +17,7 @@ DESIGNS = [design("fast", ("jam.act_x",), cost={"states": 10}), design("slow", (
 
 
 @pytest.fixture(scope="module")
-def doc(tmp_path_factory):
+def results(tmp_path_factory):
     free = scenario("free", N, requirements=[requirement("req_free")])
     jam = scenario("jam_x", N, members=[fault("f", target="act_x", onset=10.0)],
                    requirements=[requirement("req_jam", detection_window=5.0, detection_time=1.5, isolation=1)])
@@ -26,8 +26,12 @@ def doc(tmp_path_factory):
         r = N + i
         ev += pulse(r, 11.0, design=0) + pulse(r, 12.0, design=1) + pulse(r, 10.5, design=2) + pulse(r, 11.0, design=4)
     ev += pulse(0, 5.0, design=2)   # the noisy design's false alarm in the fault-free scenario
-    path = write_results(tmp_path_factory.mktemp("mx") / "r.h5", [free, jam], DESIGNS, ev)
-    return assess(path).document
+    return write_results(tmp_path_factory.mktemp("mx") / "r.h5", [free, jam], DESIGNS, ev)
+
+
+@pytest.fixture(scope="module")
+def doc(results):
+    return assess(results).document
 
 
 def _cells(doc, scen, des):
@@ -69,6 +73,31 @@ def test_leaderboard_is_lexicographic(doc):
     assert board[3]["false_alarm_runs"] == 1 and board[4]["fault_scenarios_addressed"] == 0
     # what the missed detections count over: the faulty runs of the scenarios each design addresses
     assert board[4]["addressed_runs"] == 0 and all(e["addressed_runs"] > 0 for e in board[:4])
+
+
+def test_the_text_leaderboard_says_why_a_design_is_not_clean(results, capsys):
+    from fes.cli import main
+
+    assert main(["fom", str(results)]) == 0
+    out = capsys.readouterr().out
+    assert "  1. tie: clean, missed 0 of" in out
+    assert "  4. noisy: NOT clean (a false alarm in 1 run), missed 0 of" in out
+    assert "  5. lateral: NOT clean (idle: it addresses none of the campaign's fault scenarios), missed 0 of 0 " in out
+
+
+def test_not_clean_reasons_name_each_violation_the_key_counts():
+    from fes.fom.matrix import not_clean_reasons
+
+    def e(name, **kw):
+        return {"design": name, "missed": 0, "false_alarm_runs": 0, "mean_detection_time_s": 1.0, "states": 1,
+                "time_per_step_per_run_s": None, "fault_scenarios_addressed": 1, **kw}
+
+    board = {x["design"]: x for x in leaderboard([e("clean"), e("bad", missed=2, false_alarm_runs=3, failed_runs=1),
+                                                  e("idle", fault_scenarios_addressed=0)])}
+    assert not_clean_reasons(board["clean"]) == []
+    assert not_clean_reasons(board["bad"]) == ["2 missed detections", "a false alarm in 3 runs",
+                                               "failed in 1 run (not scored)"]
+    assert not_clean_reasons(board["idle"]) == ["idle: it addresses none of the campaign's fault scenarios"]
 
 
 def test_leaderboard_order_of_criteria():

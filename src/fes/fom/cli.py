@@ -65,13 +65,15 @@ def _fom(args) -> int:
 
 
 def _text(doc: dict) -> str:
+    from .matrix import not_clean_reasons
     from .text import fmt
 
     lines = [f"{doc['results']}: campaign {doc['campaign']} ({doc['purpose']}), {doc['n_runs']} runs ("
              + ", ".join(f"{v} {k}" for k, v in doc["run_status"].items()) + ")"]
     lines.append("leaderboard (no missed detection and no false alarm, then detection time, then cost):")
     for e in doc["leaderboard"]:
-        lines.append(f"  {e['rank']}. {e['design']}: {'clean' if e['clean'] else 'NOT clean'}, missed {e['missed']} of "
+        verdict = "clean" if e["clean"] else f"NOT clean ({'; '.join(not_clean_reasons(e))})"
+        lines.append(f"  {e['rank']}. {e['design']}: {verdict}, missed {e['missed']} of "
                      f"{e['addressed_runs']} faulty runs addressed, "
                      f"false-alarm runs {e['false_alarm_runs']}, mean detection time "
                      f"{fmt(e['mean_detection_time_s'])} s, {e['fault_scenarios_addressed']} fault scenario(s) "

@@ -149,3 +149,23 @@ def leaderboard(per_design: list[dict]) -> list[dict]:
         out.append({**e, "rank": i + 1, "clean": k[0] == 0,
                     "key": [None if isinstance(v, float) and math.isinf(v) else v for v in k[:-1]]})
     return out
+
+
+def not_clean_reasons(entry: dict) -> list[str]:
+    """Why a :func:`leaderboard` entry is not clean, in words, from what its ``key`` counts: idle (it addresses
+    none of the campaign's fault scenarios while another design does), then each kind of violation (missed
+    detections, runs with a false alarm, runs in which the design failed); empty for a clean entry."""
+    def plural(n: int, one: str, many: str) -> str:
+        return f"{n} {one if n == 1 else many}"
+
+    out = []
+    if entry["key"][1]:
+        out.append("idle: it addresses none of the campaign's fault scenarios")
+    missed, fa, failed = (int(entry.get(k, 0)) for k in ("missed", "false_alarm_runs", "failed_runs"))
+    if missed:
+        out.append(plural(missed, "missed detection", "missed detections"))
+    if fa:
+        out.append("a false alarm in " + plural(fa, "run", "runs"))
+    if failed:
+        out.append("failed in " + plural(failed, "run", "runs") + " (not scored)")
+    return out
