@@ -49,10 +49,19 @@ def test_sigkill_then_resume_equals_the_uninterrupted_campaign(tmp_path, capsys)
 
     assert main(["campaign", "status", str(out)]) == 0
     assert "in progress" in capsys.readouterr().out
-    assert main(["campaign", "run", "mc_slow", "-o", str(out), "--workers", "2", "--resume", *CLI_DB]) == 0
+    # resumed on another executor (one worker): the provenance says who ran what
+    assert main(["campaign", "run", "mc_slow", "-o", str(out), "--workers", "1", "--resume", *CLI_DB]) == 0
     line = capsys.readouterr().out
     assert "chunk(s) kept from before" in line and "25 runs (25 ok)" in line
     assert not parts.exists()
+    with h5py.File(out) as f:
+        prov = f["provenance"].attrs
+        first, sessions, created = json.loads(prov["executor"]), json.loads(prov["sessions"]), prov["created"]
+    assert first == {"executor": "processes", "workers": 2}  # the first session's, as before
+    assert [x["executor"] for x in sessions] == [first, {"executor": "processes", "workers": 1}]
+    assert sessions[0]["chunks_completed"] == len(shards) and sessions[0]["started"] <= created
+    assert sessions[0]["chunks_completed"] + sessions[1]["chunks_completed"] == 12
+    assert sessions[0]["runs_completed"] + sessions[1]["runs_completed"] == 25
 
     ref = tmp_path / "uninterrupted.h5"
     run("mc_slow", ref)

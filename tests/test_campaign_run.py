@@ -175,6 +175,35 @@ def test_interrupted_campaign_resumes_to_the_same_results(serial, tmp_path):
     assert status_summary(out)["complete"]
 
 
+def _sessions(path):
+    with h5py.File(path) as f:
+        prov = f["provenance"].attrs
+        return json.loads(prov["executor"]), prov["created"], json.loads(prov["sessions"])
+
+
+def test_a_resumed_campaign_records_each_session_of_its_driver(serial, tmp_path):
+    """Interrupted on one executor, resumed on another: /provenance keeps the first session's executor and
+    time as they were, and its ``sessions`` lists both, each with its executor, start and what it finished."""
+    out = tmp_path / "resumed.h5"
+    with pytest.raises(KeyboardInterrupt):
+        run("toy_mc", out, executor=_Interrupting(3))
+    manifest = json.loads((parts_dir(out) / "manifest.json").read_text())
+    assert [x["executor"] for x in manifest["sessions"]] == [{"executor": "serial", "workers": 1}]
+    (parts_dir(out) / "manifest.json").write_text(json.dumps({**manifest, "chunks": {}}))  # as if killed early
+    run("toy_mc", out, executor=ProcessExecutor(2), resume=True)
+    executor, created, sessions = _sessions(out)
+    assert executor == {"executor": "serial", "workers": 1}
+    assert [x["executor"] for x in sessions] == [{"executor": "serial", "workers": 1},
+                                                 {"executor": "processes", "workers": 2}]
+    assert sessions[0]["started"] <= created <= sessions[1]["started"]
+    # per scenario: the nominal run with the first 4 samples, then 2 samples (chunks 0, 1, 2 before the stop)
+    assert [(x["chunks_completed"], x["runs_completed"]) for x in sessions] == [(3, 12), (1, 2)]
+    assert all(x["host"] for x in sessions)
+    _, _, one = _sessions(serial)  # a campaign run at one go: one session, all of it
+    assert [(x["executor"]["executor"], x["chunks_completed"], x["runs_completed"]) for x in one] == \
+        [("serial", 4, 14)]
+
+
 def test_a_damaged_plan_is_written_again_and_the_finished_chunks_kept(serial, tmp_path, capsys):
     """plan.json damaged (or gone) while the shards are whole: status says how to go on, --resume writes the plan
     again from the campaign, keeps the chunks its shards hold and gives the same results; shards of another
@@ -202,6 +231,9 @@ def test_a_damaged_plan_is_written_again_and_the_finished_chunks_kept(serial, tm
         capsys.readouterr().err
     assert summary.chunks_resumed == 3 and summary.chunks_run == 1
     assert_same_results(serial, out)
+    # the sessions were kept in the manifest: the plan written again does not make the first one this one's
+    assert [(x["executor"]["executor"], x["chunks_completed"]) for x in _sessions(out)[2]] == [("serial", 3),
+                                                                                             ("serial", 1)]
 
 
 def test_resuming_into_the_results_of_another_campaign_names_it(serial, tmp_path, capsys):

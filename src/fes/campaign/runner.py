@@ -454,6 +454,7 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
                                time.perf_counter() - t0, {"executor": "none", "workers": 0}, already_complete=True)
 
     executor = executor or make_executor(workers=workers, max_attempts=max_attempts)
+    started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     bar = None
     with executor:
         # the workers start (spawn, imports, the database) while the driver plans
@@ -471,6 +472,7 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
                                  "remove it to start afresh")
             plan_json = old
             done = folder.finished(plan.fingerprint, expected)
+            sessions = folder.sessions(plan_json, done, old.get("provenance"))
         elif folder.path.is_dir():
             # The plan is missing or damaged, but the shards name the campaign they belong to (its fingerprint):
             # the plan is written again from this one, and its shards are kept, if none is of another.
@@ -479,15 +481,19 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
                 raise UsageError(f"{folder.plan_path} cannot be read, and {folder.path} holds {len(foreign)} "
                                  f"shard(s) of another campaign ({foreign[0]} ...); remove it to start afresh")
             plan_json = plan.to_json(provenance(db, executor, plugins, db_paths))
-            folder.create(plan_json)
             done = folder.finished(plan.fingerprint, expected)
+            sessions = folder.sessions(plan_json, done)  # (read before the manifest is written anew)
+            folder.create(plan_json)
             print(f"fes campaign: {folder.plan_path} could not be read; written again from campaign "
                   f"{spec.id!r}, whose {len(done)} finished chunk(s) are kept", file=sys.stderr)
         else:
             plan_json = plan.to_json(provenance(db, executor, plugins, db_paths))
             folder.create(plan_json)
-            done = {}
-        folder.record(plan_json, done)
+            done, sessions = {}, []
+        # this driver session, after those before it (each chunk of done marked with the session that finished it)
+        session = len(sessions)
+        sessions.append({"executor": executor.describe(), "started": started, "host": socket.gethostname()})
+        folder.record(plan_json, done, sessions)
         resumed = len(done)
         pending = [c.index for c in lay.chunks if c.index not in done]
         if pending:
@@ -507,8 +513,8 @@ def _drive(db, spec, output, executor, workers, resume, progress, plugins, db_pa
                 task = tasks.pop(result.chunk)
                 write_shard(folder.path, plan.fingerprint, _shard_info(plan, task), result)
                 done[result.chunk] = {"file": folder.shard(result.chunk).name, "n_runs": result.n_runs,
-                                      "attempts": result.attempts}
-                folder.record(plan_json, done)
+                                      "attempts": result.attempts, "session": session}
+                folder.record(plan_json, done, sessions)
                 for st in result.status:
                     counts[st] = counts.get(st, 0) + 1
                 if bar is not None:

@@ -315,7 +315,7 @@ class PartsFolder:
     def create(self, plan: dict) -> None:
         self.path.mkdir(parents=True, exist_ok=True)
         write_json_atomic(self.plan_path, plan)
-        write_json_atomic(self.manifest_path, self._manifest(plan, {}))
+        write_json_atomic(self.manifest_path, self._manifest(plan, {}, []))
 
     def plan(self) -> dict:
         try:
@@ -356,10 +356,34 @@ class PartsFolder:
             return {"chunks": {}}
 
     @staticmethod
-    def _manifest(plan: dict, chunks: dict) -> dict:
+    def _manifest(plan: dict, chunks: dict, sessions: list[dict]) -> dict:
         return {"format": "fes-results-manifest", "format_version": FORMAT_VERSION,
                 "fingerprint": plan["fingerprint"], "campaign": plan["campaign"]["id"],
-                "n_chunks": plan["n_chunks"], "n_runs": plan["n_runs"], "chunks": chunks}
+                "n_chunks": plan["n_chunks"], "n_runs": plan["n_runs"], "chunks": chunks, "sessions": sessions}
+
+    def sessions(self, plan: dict, done: dict[int, dict], first: dict | None = None) -> list[dict]:
+        """The driver sessions that ran this campaign so far (the first run, each ``--resume``), as the
+        manifest lists them, and each chunk of ``done`` marked with the ``session`` that finished it.
+
+        A finished chunk the manifest does not list (a kill between its shard and the manifest) was finished by
+        the last session. Where the manifest lists no session (lost, or written before sessions were kept),
+        there is one: ``first``, the provenance of the plan that session wrote (its executor, time and host),
+        or, without it (the plan was written again), one whose executor, time and host are unknown (null).
+        """
+        m = self.manifest()
+        ours = m.get("fingerprint") == plan["fingerprint"]
+        listed = m.get("chunks", {}) if ours else {}
+        sessions = [dict(x) for x in m.get("sessions", [])] if ours else []
+        if not sessions:
+            if not done and first is None:
+                return []  # nothing to credit to a session no record describes
+            p = first or {}
+            sessions = [{"executor": p.get("executor"), "started": p.get("created"), "host": p.get("host")}]
+        last = len(sessions) - 1
+        for chunk, entry in done.items():
+            at = listed.get(str(chunk), {}).get("session")
+            entry["session"] = at if isinstance(at, int) and 0 <= at <= last else last
+        return sessions
 
     def finished(self, fingerprint: str, expected: dict[int, int]) -> dict[int, dict]:
         """Chunks with a valid shard: chunk -> {"status", "attempts", "n_runs"}. Stray temporary files go.
@@ -383,10 +407,12 @@ class PartsFolder:
             done[chunk] = {"file": p.name, "n_runs": int(head["n_runs"]), "attempts": int(head.get("attempts", 1))}
         return done
 
-    def record(self, plan: dict, done: dict[int, dict]) -> None:
+    def record(self, plan: dict, done: dict[int, dict], sessions: list[dict] | None = None) -> None:
         # an index only (the shards are the truth), so not flushed to disk at every chunk
-        write_json_atomic(self.manifest_path, self._manifest(plan, {str(k): v for k, v in sorted(done.items())}),
-                          durable=False)
+        if sessions is None:
+            sessions = self.manifest().get("sessions", [])
+        write_json_atomic(self.manifest_path, self._manifest(plan, {str(k): v for k, v in sorted(done.items())},
+                                                             sessions), durable=False)
 
     def shard(self, chunk: int) -> Path:
         return self.path / shard_name(chunk)
@@ -449,7 +475,7 @@ def merge(folder: PartsFolder, output: Path) -> Path:
         out.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, campaign=plan["campaign"]["id"],
                          n_runs=n_runs, fingerprint=plan["fingerprint"], masking_time=plan["campaign"]["masking_time"],
                          seed=plan["campaign"]["seed"], purpose=plan["campaign"]["purpose"])
-        _write_provenance(out, plan)
+        _write_provenance(out, plan, _session_counts(folder, plan, n_chunks))
         _write_designs(out, plan["designs"])
         sgroups = {}
         for s in plan["scenarios"]:
@@ -609,9 +635,30 @@ def _write_designs(out: h5py.File, designs: list[dict]) -> None:
     })
 
 
-def _write_provenance(out: h5py.File, plan: dict) -> None:
+def _session_counts(folder: PartsFolder, plan: dict, n_chunks: int) -> list[dict]:
+    """The driver sessions of the campaign, each with the chunks and runs it finished (from the manifest; its
+    shards, every one present at the merge, are the chunks)."""
+    m = folder.manifest()
+    listed = m.get("chunks", {}) if m.get("fingerprint") == plan["fingerprint"] else {}
+    done = {c: {"n_runs": int(listed.get(str(c), {}).get("n_runs", 0)), **listed.get(str(c), {})}
+            for c in range(n_chunks)}
+    for c, entry in done.items():
+        if not entry["n_runs"]:
+            head = read_shard_header(folder.shard(c))
+            entry["n_runs"] = int(head.get("n_runs", 0)) if head else 0
+    sessions = folder.sessions(plan, done, plan.get("provenance"))
+    for i, sess in enumerate(sessions):
+        mine = [e for e in done.values() if e["session"] == i]
+        sess["chunks_completed"] = len(mine)
+        sess["runs_completed"] = sum(e["n_runs"] for e in mine)
+    return sessions
+
+
+def _write_provenance(out: h5py.File, plan: dict, sessions: list[dict] | None = None) -> None:
     prov = out.create_group("provenance")
     p = plan["provenance"]
+    if sessions is not None:
+        prov.attrs["sessions"] = json.dumps(sessions, sort_keys=True)
     prov.attrs.update(
         fes_version=p["fes_version"], database_hash=p["database_hash"], host=p["host"], platform=p["platform"],
         python=p["python"], created=p["created"], executor=json.dumps(p["executor"]),
