@@ -30,8 +30,25 @@ COMMAND_MODULES = [
 ]
 
 
+class _SubParsers(argparse._SubParsersAction):
+    """Sub-commands whose parser refuses what it does not know itself: argparse hands a sub-command's unknown
+    arguments up to the top-level parser, which would print ``usage: fes ...`` instead of the sub-command's
+    usage. (Nested sub-commands, such as ``fes campaign run``, use this action too: the innermost refuses.)"""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        super().__call__(parser, namespace, values, option_string)
+        extras = getattr(namespace, argparse._UNRECOGNIZED_ARGS_ATTR, None)
+        if extras:
+            chosen = self._name_parser_map[values[0]]
+            chosen.error(f"unrecognized arguments: {' '.join(extras)}")
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse exits with 2 on a usage error already; keep its message on one readable line."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.register("action", "parsers", _SubParsers)
 
     def error(self, message: str):  # pragma: no cover - argparse's own path
         self.print_usage(sys.stderr)
