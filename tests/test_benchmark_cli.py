@@ -108,3 +108,16 @@ def test_benchmark_on_dask_gives_the_serial_figures(tmp_path, capsys):
     assert figures(dask) == figures(serial) and dask["n_runs"] == serial["n_runs"] > 0
     assert main(["benchmark", *CLI_DB, "--serial", "--dask-local", "2", "-o", str(tmp_path / "x")]) == 2
     assert "choose one of --serial, --workers, --scheduler and --dask-local" in capsys.readouterr().err
+
+
+def test_benchmark_samples_and_scenario_shorten_the_campaign(tmp_path, capsys):
+    """--samples and --scenario: the campaign made shorter, scored and reported; the full campaign's folder is
+    not taken for it (another campaign)."""
+    out = tmp_path / "short"
+    assert main(["benchmark", *CLI_DB, "--serial", "--quiet", "--samples", "2", "--scenario", "fom_bias",
+                 "-o", str(out)]) == 0
+    doc = json.loads((out / "fom.json").read_text())
+    assert doc["campaign"] == "fom_toy_mc" and doc["n_runs"] == 3 * 1  # two samples and the nominal, one scenario
+    assert main(["benchmark", *CLI_DB, "--serial", "--quiet", "--samples", "3", "--scenario", "fom_bias",
+                 "-o", str(out)]) == 2
+    assert "holds the results of" in capsys.readouterr().err

@@ -272,3 +272,51 @@ def test_simulate_takes_the_plugins_a_campaign_takes(tmp_path):
     flown = run("simulate", "toy_base", *CLI_DB, "-o", str(tmp_path / "toy.h5"), "--quiet")
     assert flown.returncode == 0, flown.stderr
     assert read_simulation(tmp_path / "toy.h5").signal("plant.y").shape == (1, 41)
+
+
+def test_samples_and_scenario_make_a_shorter_campaign_that_resume_holds_to(tmp_path, capsys):
+    """--samples N and --scenario ID (repeatable) shorten the campaign as replace(spec, samples=...,
+    scenarios=...) does: another campaign, which --resume does not complete from the record's nor from one of
+    other --samples (a finished file and a parts folder alike)."""
+    import h5py
+
+    from fes.campaign.runner import plan_campaign, provenance
+    from fes.campaign.executors import SerialExecutor
+    from fes.campaign.store import PartsFolder, parts_dir
+
+    from campaign_support import spec, toy_db
+
+    out = tmp_path / "short.h5"
+    base = ["campaign", "run", "toy_mc", "--serial", *CLI_DB]
+    assert main([*base, "--samples", "2", "--scenario", "toy_fault", "-o", str(out)]) == 0
+    assert "3 runs (3 ok)" in capsys.readouterr().out  # one scenario, two samples and the nominal run
+    with h5py.File(out, "r") as f:
+        assert sorted(f["scenarios"]) == ["toy_fault"]
+    assert main([*base, "--samples", "2", "--scenario", "toy_fault", "-o", str(out), "--resume"]) == 0
+    assert "already complete (3 runs" in capsys.readouterr().out
+    for other in (["--samples", "3", "--scenario", "toy_fault"], ["--samples", "2"], []):
+        assert main([*base, *other, "-o", str(out), "--resume"]) == 2, other
+        err = capsys.readouterr().err
+        assert "holds the results of a campaign with other settings" in err and "Traceback" not in err, other
+    # a campaign in progress (its plan in the parts folder) of --samples 2: not completed with --samples 3
+    held = tmp_path / "held.h5"
+    plan = plan_campaign(toy_db(), spec("toy_mc", samples=2))
+    PartsFolder(parts_dir(held)).create(plan.to_json(provenance(toy_db(), SerialExecutor(), [], None)))
+    assert main([*base, "--samples", "3", "-o", str(held), "--resume"]) == 2
+    assert "holds a campaign run with other settings" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--scenario", "nope"], "--scenario 'nope': not a scenario of campaign 'toy_mc'; its scenarios: toy_base, "
+                             "toy_fault"),
+    (["--scenario", "toy_fault", "--scenario", "toy_lhs", "--scenario", "x"],
+     "--scenario 'toy_lhs', 'x': not scenarios of campaign 'toy_mc'; its scenarios: toy_base, toy_fault"),
+    (["--samples", "0"], "--samples must be at least 1, got 0"),
+])
+def test_samples_and_scenario_refusals(args, message, tmp_path, capsys):
+    for command in (["campaign", "run", "toy_mc", "-o", str(tmp_path / "x.h5")],
+                    ["benchmark", "--campaign", "toy_mc", "-o", str(tmp_path / "rep")]):
+        assert main([*command, "--serial", *args, *CLI_DB]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err, err
+        assert not list(tmp_path.iterdir())

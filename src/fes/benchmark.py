@@ -48,14 +48,15 @@ def default_campaign(db) -> tuple[str, str]:
 
 
 def register(sub) -> None:
-    from .campaign.cli import add_strict_option
+    from .campaign.cli import add_strict_option, add_subset_options
     from .fdd.registry import add_design_arguments
 
     p = sub.add_parser("benchmark", help="run the assessment campaign, score the designs, write the report",
                        description="The main job: run the default assessment campaign of the database (or "
                        "--campaign) with its reference designs (or --design), then write results.h5, fom.json, "
                        "report.html and report.pdf to DIR. A complete results.h5 of the same campaign in DIR is "
-                       "reused, an interrupted one completed.")
+                       "reused, an interrupted one completed. --samples and --scenario make it shorter (another "
+                       "campaign, in another DIR).")
     add_design_arguments(p)
     p.add_argument("--campaign", default=None, metavar="NAME", help="campaign record (default: the assessment campaign)")
     p.add_argument("--workers", type=int, default=None, metavar="N",
@@ -71,11 +72,12 @@ def register(sub) -> None:
     add_plugin_option(p, workers=True)
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     add_strict_option(p)
+    add_subset_options(p)
     p.set_defaults(func=_benchmark)
 
 
 def _benchmark(args) -> int:
-    from .campaign.cli import absolute_paths_for_scheduler, stopped, strict_exit
+    from .campaign.cli import absolute_paths_for_scheduler, check_subset_options, stopped, strict_exit, subset
     from .campaign.executors import ClusterError, make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
@@ -88,6 +90,7 @@ def _benchmark(args) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {args.workers}")
+    check_subset_options(args)
     t0 = time.perf_counter()
     if args.scheduler:
         absolute_paths_for_scheduler(args)
@@ -100,7 +103,7 @@ def _benchmark(args) -> int:
         cid, why = args.campaign, "given with --campaign"
     else:
         cid, why = default_campaign(db)
-    spec = CampaignSpec.from_db(db, cid)
+    spec = subset(CampaignSpec.from_db(db, cid), args)
     if args.design or args.compare or args.bus:
         spec = dataclasses.replace(spec, designs=designs_from_arguments(db, args.design or [], bus=args.bus,
                                                                         like=spec.designs, compare=args.compare))

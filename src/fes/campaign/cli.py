@@ -40,6 +40,7 @@ def register(sub) -> None:
                         "Dask scheduler, its own allowed-failures setting)")
     r.add_argument("--quiet", action="store_true", help="no progress bar and no summary")
     add_strict_option(r)
+    add_subset_options(r)
     add_design_arguments(r)
     add_db_option(r)
     add_plugin_option(r, workers=True)
@@ -87,17 +88,20 @@ def _run(args) -> int:
     attempts = 3 if args.max_attempts is None else args.max_attempts
     if args.scheduler:
         absolute_paths_for_scheduler(args)
+    check_subset_options(args)
     db = load(args.db)
     campaign = args.campaign
-    if args.design or args.compare or args.bus:
+    if args.design or args.compare or args.bus or args.samples is not None or args.scenario:
         import dataclasses
 
         from ..fdd.registry import designs_from_arguments
         from .spec import CampaignSpec
 
-        spec = CampaignSpec.from_db(db, args.campaign)
-        campaign = dataclasses.replace(spec, designs=designs_from_arguments(
-            db, args.design or [], bus=args.bus, like=spec.designs, compare=args.compare))
+        spec = subset(CampaignSpec.from_db(db, args.campaign), args)
+        if args.design or args.compare or args.bus:
+            spec = dataclasses.replace(spec, designs=designs_from_arguments(
+                db, args.design or [], bus=args.bus, like=spec.designs, compare=args.compare))
+        campaign = spec
     if args.resume and not Path(args.output).exists() and not parts_dir(args.output).exists():
         print(f"fes campaign run: nothing to resume at {args.output} (no results, no parts folder): running the "
               "whole campaign", file=sys.stderr)  # (a mistyped -o would otherwise go unnoticed)
@@ -116,6 +120,44 @@ def _run(args) -> int:
         for line in design_failure_lines(res.designs, res.run_designs):
             print(f"fes campaign run: {line}", file=sys.stderr)
     return strict_exit("fes campaign run", args, res.runs, res.designs, res.run_designs)
+
+
+def add_subset_options(p) -> None:
+    """``--samples N`` and ``--scenario ID`` (repeatable): a smaller campaign than the record's, for a first
+    try. It is another campaign (its own fingerprint): ``--resume`` completes only one started with the same."""
+    p.add_argument("--samples", type=int, default=None, metavar="N",
+                   help="Monte Carlo samples per scenario instead of the campaign's (repetitions per grid point "
+                        "for a grid campaign; the nominal run besides): a shorter campaign, and another one, "
+                        "which --resume and a reused results file must match")
+    p.add_argument("--scenario", action="append", default=None, metavar="ID",
+                   help="run only this scenario of the campaign's (repeatable; fes campaign list shows them); "
+                        "another campaign, as with --samples")
+
+
+def check_subset_options(args) -> None:
+    """``--samples`` refused before any work where it cannot be a number of samples."""
+    if args.samples is not None and args.samples < 1:
+        raise UsageError(f"--samples must be at least 1, got {args.samples}")
+
+
+def subset(spec, args):
+    """``spec`` with the command line's ``--samples`` and ``--scenario`` applied (as
+    ``dataclasses.replace(spec, samples=..., scenarios=...)``); a scenario not of the campaign is refused."""
+    import dataclasses
+
+    check_subset_options(args)
+    changes = {}
+    if args.samples is not None:
+        changes["samples"] = args.samples
+    if args.scenario:
+        unknown = [s for s in dict.fromkeys(args.scenario) if s not in spec.scenarios]
+        if unknown:
+            what = "a scenario" if len(unknown) == 1 else "scenarios"
+            raise UsageError(f"--scenario {', '.join(map(repr, unknown))}: not {what} of campaign {spec.id!r}; "
+                             f"its scenarios: {', '.join(spec.scenarios)}")
+        wanted = set(args.scenario)
+        changes["scenarios"] = tuple(s for s in spec.scenarios if s in wanted)  # the campaign's order
+    return dataclasses.replace(spec, **changes) if changes else spec
 
 
 def add_strict_option(p) -> None:
@@ -212,7 +254,8 @@ def _status(args) -> int:
               f"done ({counts})")
     else:
         print(f"{s['file']}: campaign {s['campaign']}, in progress: {s['chunks_done']} of {s['n_chunks']} chunks "
-              f"done ({counts}); complete it with (adding any --design it was started with):\n  {s['resume']}")
+              f"done ({counts}); complete it with (adding any --design, --samples or --scenario it was started "
+              f"with):\n  {s['resume']}")
     for e in s["failed_examples"]:
         print(f"  run {e['run']} ({e['scenario']}): {e['status']}: {e['error']}")
     return 0
