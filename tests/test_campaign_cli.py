@@ -320,3 +320,22 @@ def test_samples_and_scenario_refusals(args, message, tmp_path, capsys):
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err, err
         assert not list(tmp_path.iterdir())
+
+
+def test_status_takes_the_parts_folder_of_a_campaign_in_progress(tmp_path, capsys):
+    """As its help says: RESULTS or RESULTS.parts/ (what a user sees beside the results during a run)."""
+    from fes.campaign.executors import SerialExecutor
+    from fes.campaign.runner import plan_campaign, provenance
+    from fes.campaign.store import PartsFolder, parts_dir
+
+    from campaign_support import spec, toy_db
+
+    held = tmp_path / "res.h5"
+    plan = plan_campaign(toy_db(), spec("toy_mc"))
+    PartsFolder(parts_dir(held)).create(plan.to_json(provenance(toy_db(), SerialExecutor(), [], None)))
+    outs = []
+    for given in (str(held), str(parts_dir(held)), str(parts_dir(held)) + "/"):
+        assert main(["campaign", "status", given]) == 0, given
+        outs.append(capsys.readouterr().out)
+    assert f"{held}: campaign toy_mc, in progress: 0 of 4 chunks done" in outs[0]
+    assert outs[1] == outs[2] == outs[0]

@@ -55,7 +55,7 @@ def register(sub) -> None:
     st = csub.add_parser("status", help="how far a campaign's results are",
                          description="Summarise a results file, or the parts folder of a campaign in progress "
                          "(RESULTS.parts/): chunks done, runs by status, examples of failed runs.")
-    st.add_argument("results", help="results file given to fes campaign run -o")
+    st.add_argument("results", help="results file given to fes campaign run -o, or its parts folder (RESULTS.parts/)")
     st.add_argument("--json", action="store_true", help="print JSON")
     st.set_defaults(func=_status)
     p.set_defaults(func=lambda args: (p.print_help(sys.stderr), 2)[1])
@@ -235,9 +235,12 @@ def _list(args) -> int:
 
 
 def _status(args) -> int:
-    from .store import status_summary
+    from .store import parts_dir, status_summary
 
-    s = status_summary(args.results)
+    path = Path(args.results)
+    if path.name.endswith(".parts") and path.is_dir() and not parts_dir(path).exists():
+        path = path.with_name(path.name[:-len(".parts")])  # the parts folder named: the campaign it belongs to
+    s = status_summary(path)
     if args.json:
         print(json.dumps(s, indent=1))
         return 0
