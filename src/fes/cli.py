@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from . import __version__
@@ -77,6 +78,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except FesError as exc:
         print(f"fes {args.command}: {exc}" if "\n" not in str(exc) else str(exc), file=sys.stderr)
+        hint = replaced_database_hint(exc, getattr(args, "db", None))
+        if hint:
+            print(f"fes {args.command}: {hint}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("fes: interrupted", file=sys.stderr)
@@ -96,6 +100,33 @@ def main(argv: list[str] | None = None) -> int:
         print(f"fes {args.command}: an HDF5 file could not be read or written ({exc}): is it damaged or not "
               "complete?", file=sys.stderr)
         return 2
+
+
+def replaced_database_hint(exc: BaseException, db_paths) -> str | None:
+    """The hint for a ``--db`` that was meant to extend the shipped database and replaced it: the files given
+    name record types that only the shipped catalogue defines (``campaign``, ``fdd.design``, ...). None where
+    that is not the case (no ``--db``, another error, or no such type among the unknown ones)."""
+    from .errors import DatabaseError
+
+    if not isinstance(exc, DatabaseError) or not db_paths:
+        return None
+    unknown = {m.group(1) for p in exc.problems if p.code == "type"
+               and (m := re.match(r"unknown record type '([^']+)'", p.message))}
+    if not unknown:
+        return None
+    from .db.catalogue import children
+    from .db.source import read_source
+    from .db.schema import shipped_database_dir
+
+    shipped = shipped_database_dir()
+    types = set()
+    for f in sorted((shipped / "catalogue").glob("*.xml")):
+        src, _ = read_source(f, str(f))
+        for c in children(src.root, "catalogue") if src is not None else ():
+            types.update(t.get("name") for t in children(c, "type"))
+    if not unknown & types:
+        return None
+    return f"--db replaces the shipped database; add --db {shipped} (fes validate --help) to extend it"
 
 
 def _os_error(exc: OSError) -> str:
