@@ -30,7 +30,8 @@ def test_benchmark_writes_the_four_files_and_reuses_them(tmp_path, capsys):
     assert (out / "results.h5").stat().st_mtime_ns == mtime          # not simulated again
     # other designs are another campaign: refused with a clear message, the old results kept
     assert main(["benchmark", *CLI_DB, "--serial", "--design", "det", "-o", str(out)]) == 2
-    assert "holds the results of another campaign, other designs" in capsys.readouterr().err
+    assert "holds campaign 'fom_toy_mc' with other designs (det, det_slow, det_low there; det here)" in \
+        capsys.readouterr().err
 
 
 def test_benchmark_says_which_designs_failed_and_does_not_rank_them_clean(tmp_path, capsys):
@@ -120,4 +121,38 @@ def test_benchmark_samples_and_scenario_shorten_the_campaign(tmp_path, capsys):
     assert doc["campaign"] == "fom_toy_mc" and doc["n_runs"] == 3 * 1  # two samples and the nominal, one scenario
     assert main(["benchmark", *CLI_DB, "--serial", "--quiet", "--samples", "3", "--scenario", "fom_bias",
                  "-o", str(out)]) == 2
-    assert "holds the results of" in capsys.readouterr().err
+    assert "holds campaign 'fom_toy_mc' with other samples (2 there; 3 here)" in capsys.readouterr().err
+
+
+def test_benchmark_says_why_it_does_not_take_a_results_file_again(tmp_path, capsys, monkeypatch):
+    """It says 'reusing' only once it has: a results file of another campaign is refused naming what differs,
+    as far as the file records it (the campaign, its designs, its settings, its database files), and a design
+    whose file was edited since by the files the designs read."""
+    import shutil
+
+    from fdd_support import CATALOGUE, DATA, FIXTURE
+    from test_fdd_design_arguments import campaign_file
+
+    monkeypatch.chdir(tmp_path)  # the files named relative to it where they are in it
+    design = tmp_path / "mine.py"
+    shutil.copy(DATA / "designs.py", design)
+    out = tmp_path / "rep"
+    base = ["benchmark", "--db", str(CATALOGUE), "--db", str(FIXTURE), "--db", str(campaign_file(tmp_path)),
+            "--campaign", "c_fixture", "--serial", "--samples", "1", "-o", str(out)]
+    mine = ["--design", f"{design}:TrackingMonitor", "--compare"]
+    assert main([*base, *mine]) == 0, capsys.readouterr().err
+    assert "reusing" not in capsys.readouterr().err
+    assert main([*base, *mine]) == 0
+    err = capsys.readouterr().err
+    assert f"reusing {out / 'results.h5'}, complete" in err
+    design.write_text(design.read_text() + "\n# the next version\n")
+    assert main([*base, *mine]) == 2
+    err = capsys.readouterr().err
+    assert "reusing" not in err, err
+    assert (f"{out / 'results.h5'} holds campaign 'c_fixture' with the same designs, settings and database files: "
+            f"so the code or filter file of one of its designs ({DATA / 'designs.py'} of d_monitor; mine.py of "
+            "design_trackingmonitor) or a plugin block's code has changed since") in err, err
+    assert main([*base, "--samples", "2", *mine]) == 2
+    assert "with other samples (1 there; 2 here)" in capsys.readouterr().err
+    assert main(base) == 2
+    assert "with other designs (d_monitor, design_trackingmonitor there; d_monitor here)" in capsys.readouterr().err

@@ -294,16 +294,21 @@ def test_samples_and_scenario_make_a_shorter_campaign_that_resume_holds_to(tmp_p
         assert sorted(f["scenarios"]) == ["toy_fault"]
     assert main([*base, "--samples", "2", "--scenario", "toy_fault", "-o", str(out), "--resume"]) == 0
     assert "already complete (3 runs" in capsys.readouterr().out
-    for other in (["--samples", "3", "--scenario", "toy_fault"], ["--samples", "2"], []):
+    for other, what in ((["--samples", "3", "--scenario", "toy_fault"], "other samples (2 there; 3 here)"),
+                        (["--samples", "2"], "other scenarios (toy_fault there; toy_base, toy_fault here)"),
+                        ([], "other samples (2 there; 6 here), other scenarios")):
         assert main([*base, *other, "-o", str(out), "--resume"]) == 2, other
         err = capsys.readouterr().err
         assert "holds the results of a campaign with other settings" in err and "Traceback" not in err, other
+        assert f"(it holds campaign 'toy_mc' with {what}" in err, err
     # a campaign in progress (its plan in the parts folder) of --samples 2: not completed with --samples 3
     held = tmp_path / "held.h5"
     plan = plan_campaign(toy_db(), spec("toy_mc", samples=2))
     PartsFolder(parts_dir(held)).create(plan.to_json(provenance(toy_db(), SerialExecutor(), [], None)))
     assert main([*base, "--samples", "3", "-o", str(held), "--resume"]) == 2
-    assert "holds a campaign run with other settings" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "holds a campaign run with other settings" in err
+    assert "(it holds campaign 'toy_mc' with other samples (2 there; 3 here))" in err, err
 
 
 @pytest.mark.parametrize("args, message", [

@@ -77,7 +77,8 @@ def register(sub) -> None:
 
 
 def _benchmark(args) -> int:
-    from .campaign.cli import absolute_paths_for_scheduler, check_subset_options, stopped, strict_exit, subset
+    from .campaign.cli import (absolute_paths_for_scheduler, check_subset_options, mismatch, stopped, strict_exit,
+                               subset)
     from .campaign.executors import ClusterError, make_executor
     from .campaign.runner import run_campaign
     from .campaign.spec import CampaignSpec
@@ -118,7 +119,7 @@ def _benchmark(args) -> int:
     results = out / "results.h5"
     resume = results.exists() or parts_dir(results).exists()
     say(f"fes benchmark: campaign {cid} ({why}, purpose {spec.purpose}), designs: {', '.join(spec.designs)}"
-        + (f"; reusing {results}" if resume else ""))
+        + (f"; {results} exists: taken again if it holds this campaign" if resume else ""))
     try:
         summary = run_campaign(db, spec, results, executor=executor, resume=resume,
                                progress=False if args.quiet else None, plugins=args.plugin, db_paths=args.db)
@@ -130,9 +131,12 @@ def _benchmark(args) -> int:
         if not isinstance(exc, UsageError):
             raise
         if resume and "other settings" in str(exc):
-            raise UsageError(f"{results} holds the results of another campaign, other designs, or a design whose "
-                             "code or filter file has changed since; choose another -o DIR or remove it") from None
+            what = mismatch(results, spec, db) or ("the results of another campaign, other designs, or a design "
+                                                   "whose code or filter file has changed since")
+            raise UsageError(f"{results} holds {what}; choose another -o DIR or remove it") from None
         raise
+    if summary.already_complete:
+        say(f"fes benchmark: reusing {results}, complete")
     say(summary.line())
     say("fes benchmark: scoring and writing the report ...")
     a = assess(results)

@@ -114,6 +114,14 @@ def _run(args) -> int:
     except (KeyboardInterrupt, ClusterError) as exc:
         return stopped("fes campaign run", exc, parts_dir(args.output),
                        "complete the campaign with the same command and --resume")
+    except UsageError as exc:
+        if not (args.resume and "other settings" in str(exc)):
+            raise
+        from .spec import CampaignSpec
+
+        spec = campaign if isinstance(campaign, CampaignSpec) else CampaignSpec.from_db(db, campaign)
+        what = mismatch(args.output, spec, db)
+        raise UsageError(f"{exc} (it holds {what})" if what else str(exc)) from None
     res = ResultsFile(summary.output)
     if not args.quiet:
         print(summary.line())
@@ -158,6 +166,79 @@ def subset(spec, args):
         wanted = set(args.scenario)
         changes["scenarios"] = tuple(s for s in spec.scenarios if s in wanted)  # the campaign's order
     return dataclasses.replace(spec, **changes) if changes else spec
+
+
+def _stored(output: Path) -> tuple[dict, dict] | None:
+    """The campaign settings and provenance that ``output`` holds, where the runner compares them: the plan of
+    its parts folder when there is one, else the results file; None where neither can be read."""
+    from .store import PartsFolder, parts_dir
+
+    folder = PartsFolder(parts_dir(output))
+    if folder.path.is_dir():
+        plan = folder.plan_or_none()
+        return None if plan is None else (plan.get("campaign", {}), plan.get("provenance", {}))
+    try:
+        import h5py
+
+        with h5py.File(output, "r") as f:
+            prov = dict(f["provenance"].attrs)
+        return json.loads(prov["campaign"]), {"database_files": json.loads(prov.get("database_files", "[]"))}
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def _listed(values) -> str:
+    if isinstance(values, (list, tuple)):
+        return ", ".join(map(str, values)) or "(none)"
+    return str(values)
+
+
+def mismatch(output, spec, db) -> str | None:
+    """What differs between the campaign ``output`` holds and ``spec`` on ``db``, as far as the stored settings
+    and provenance tell (the fingerprint also covers the designs' code and filter files and the plugin blocks'
+    code, whose hashes are not kept): one phrase, or None where nothing stored can be read."""
+    stored = _stored(Path(output))
+    if stored is None:
+        return None
+    there, prov = stored
+    here = spec.as_dict()
+    if there.get("id") != spec.id:
+        return f"the results of campaign {there.get('id')!r}, not of {spec.id!r}"
+    causes = []
+    if list(there.get("designs", [])) != list(here["designs"]):
+        causes.append(f"other designs ({_listed(there.get('designs', []))} there; {_listed(here['designs'])} here)")
+    for key in sorted(here):
+        if key not in ("id", "designs", "record") and key in there and there[key] != here[key]:
+            causes.append(f"other {key} ({_listed(there[key])} there; {_listed(here[key])} here)")
+    old = {f.get("path"): f.get("sha256") for f in prov.get("database_files", []) if isinstance(f, dict)}
+    new = {f.path: f.sha256 for f in db.files}
+    changed = [p for p in new if p in old and old[p] != new[p]]
+    for what, paths in (("changed since", changed), ("not in it", [p for p in new if p not in old]),
+                        ("not given here", [p for p in old if p not in new])):
+        if paths:
+            causes.append(f"database files {what} ({', '.join(paths[:3])}{' ...' if len(paths) > 3 else ''})")
+    if causes:
+        return f"campaign {spec.id!r} with " + ", ".join(causes)
+    import os
+
+    from ..fdd.registry import is_file_spec, spec_path
+
+    files = {}
+    for d in spec.designs:
+        rec = db.records.get(d)
+        for name in ("plugin", "file"):
+            value = rec.get(name) if rec is not None else None
+            if not (isinstance(value, str) and value):
+                continue
+            path = value.rpartition(":")[0] if name == "plugin" and ":" in value else value
+            if name == "file" or is_file_spec(path):  # (a module's design: no file of its own to name)
+                full = spec_path(path, Path(rec.location.file).parent if rec.location.file else None)
+                shown = os.path.relpath(full)
+                files.setdefault(full if shown.startswith("..") else shown, []).append(d)
+    which = "; ".join(f"{p} of {', '.join(ds)}" for p, ds in files.items())
+    return (f"campaign {spec.id!r} with the same designs, settings and database files: so the code or filter "
+            "file of one of its designs" + (f" ({which})" if which else "") + " or a plugin block's code has "
+            "changed since (the results keep no hashes of them to say which)")
 
 
 def add_strict_option(p) -> None:
