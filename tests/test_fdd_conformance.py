@@ -348,7 +348,8 @@ def test_cli_a_step_that_hangs_fails_after_the_timeout(isolate, tmp_path, capsys
         assert f"(stopped at monitor.py, line {FAULT_LINE})" in out, out
     for name in ("finite outputs", "determinism", "batch invariance", "in the engine", "time per step"):
         assert f"SKIP  {name:<17}  not run: steps and outputs failed" in out, out
-    assert out.splitlines()[-1] == "verdict: FAIL (1 of 6 checks failed: steps and outputs)"
+    # the checks skipped are said as not run, not counted among the checks that were
+    assert out.splitlines()[-1] == "verdict: FAIL (1 of 6 checks run failed: steps and outputs; 5 not run)"
     assert signal.getsignal(signal.SIGALRM) == handler
 
 

@@ -133,9 +133,12 @@ class ConformanceReport:
 
     def verdict(self) -> str:
         n = sum(c.status in (PASS, FAIL) for c in self.checks)
+        skipped = sum(c.status == SKIP for c in self.checks)
+        not_run = f"; {skipped} not run" if skipped else ""
         if self.passed:
-            return f"verdict: PASS ({n} checks passed)"
-        return f"verdict: FAIL ({len(self.failed)} of {n} checks failed: {', '.join(self.failed)})"
+            return f"verdict: PASS ({n} checks passed{not_run})"
+        run = " run" if skipped else ""
+        return f"verdict: FAIL ({len(self.failed)} of {n} checks{run} failed: {', '.join(self.failed)}{not_run})"
 
     def render(self) -> str:
         return "\n".join([*self.head(), *map(self._line, self.checks), self.verdict()])
