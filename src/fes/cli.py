@@ -38,7 +38,8 @@ class _SubParsers(argparse._SubParsersAction):
 
     def __call__(self, parser, namespace, values, option_string=None):
         super().__call__(parser, namespace, values, option_string)
-        extras = getattr(namespace, argparse._UNRECOGNIZED_ARGS_ATTR, None)
+        # (argparse keeps a sub-command's leftovers on the namespace under this name, 3.11 to 3.13)
+        extras = getattr(namespace, getattr(argparse, "_UNRECOGNIZED_ARGS_ATTR", "_unrecognized_args"), None)
         if extras:
             chosen = self._name_parser_map[values[0]]
             chosen.error(f"unrecognized arguments: {' '.join(extras)}")
