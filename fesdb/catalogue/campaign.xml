@@ -34,7 +34,7 @@
         <description>Runs per chunk of work (simulated in lock-step; model set-up is paid once per chunk).
           Fixed by the campaign, never by the number of workers; no result depends on it.</description>
       </parameter>
-      <parameter name="nominal" dimension="dimensionless" default="1" min="0" max="1">
+      <parameter name="nominal" dimension="dimensionless" default="1" min="0" max="1" integer="1">
         <description>1: each scenario also gets one nominal run (no uncertainty, no noise), the reference the
           repetitions are plotted against; 0: none.</description>
       </parameter>
@@ -43,11 +43,11 @@
           in the scenarios that have it (a pattern must match in one of them); empty: the scenario's own log
           list.</description>
       </parameter>
-      <parameter name="decimation" dimension="dimensionless" default="0" min="0">
+      <parameter name="decimation" dimension="dimensionless" default="0" min="0" integer="1">
         <description>Keep every n-th base step of the traces (stored as float32); 0: the scenario's decimation.
           Alarm events are always timed at the designs' full rate.</description>
       </parameter>
-      <parameter name="log_designs" dimension="dimensionless" default="1" min="0" max="1">
+      <parameter name="log_designs" dimension="dimensionless" default="1" min="0" max="1" integer="1">
         <description>1: also keep every design's residuals, alarms and estimates as traces.</description>
       </parameter>
       <parameter name="masking_time" dimension="time" default="0" min="0">
