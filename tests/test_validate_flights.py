@@ -2,6 +2,8 @@
 assembled at its nominal values and each campaign is planned, and what they refuse is reported at its file and
 line, as ``fes simulate`` and ``fes campaign run`` would report it."""
 
+from pathlib import Path
+
 import pytest
 
 from fes.cli import main
@@ -69,9 +71,13 @@ def line_of(text: str, needle: str) -> int:
     return text[: text.index(needle)].count("\n") + 1
 
 
+def record_line(text: str, rid: str) -> int:
+    return line_of(text, f'<record id="{rid}"')
+
+
 def validate(tmp_path, capsys, *edits: tuple[str, str]):
     """``fes validate`` of the shipped database and MINE with ``edits`` (old, new: each found once) applied: its
-    exit code, its standard error and the edited text."""
+    exit code, its standard error (the file written named by its name alone) and the edited text."""
     text = MINE
     for old, new in edits:
         assert text.count(old) == 1, old
@@ -80,7 +86,7 @@ def validate(tmp_path, capsys, *edits: tuple[str, str]):
     path.write_text(text, encoding="utf-8")
     capsys.readouterr()
     rc = main(["validate", "--db", str(shipped_database_dir()), "--db", str(path)])
-    return rc, capsys.readouterr().err, text
+    return rc, capsys.readouterr().err.replace(f"{tmp_path}/", ""), text
 
 
 def test_the_file_as_written_validates(tmp_path, capsys):
@@ -99,3 +105,106 @@ def test_a_campaign_s_counts_and_flags_are_whole_numbers(tmp_path, capsys, name,
     rc, err, text = validate(tmp_path, capsys, (old, new))
     assert rc == 2
     assert f"mine.xml:{line_of(text, given)}:" in err and f"mine.{name}: the value ({bad}) is not a whole number" in err
+
+
+def problems_of(err: str) -> list[str]:
+    """The problem lines of validate's standard error (its summary line left out)."""
+    return [line for line in err.strip().splitlines() if not line.startswith("fes validate:")]
+
+
+# -- a scenario is assembled as a flight would be --------------------------------------------------------------
+
+def test_a_fault_without_a_target_is_refused_as_such(tmp_path, capsys):
+    """A fault that names no target is refused at its record for what it is, not as a type no block implements
+    (which advised a plugin); the campaign flying its scenario says it no second time."""
+    rc, err, text = validate(tmp_path, capsys, ('      <link role="target" to="act_rud"/>\n', ""))
+    assert rc == 2
+    at = f"mine.xml:{record_line(text, 'f_rud_loe')}:"
+    (line,) = problems_of(err)
+    assert line.startswith(at) and "record 'f_rud_loe' (fault.actuator.effectiveness) has no target: link it to " \
+        "the block it acts on" in line and "actuator.servo" in line and "plugin" not in line
+
+
+def test_a_fault_targeting_a_block_of_another_aircraft_is_refused(tmp_path, capsys):
+    """The B747's elevator is an actuator (the link's type holds) but no block of the RCAM scenario."""
+    rc, err, text = validate(tmp_path, capsys, ('<link role="target" to="act_rud"/>',
+                                                '<link role="target" to="act_b747_elevator"/>'))
+    assert rc == 2
+    assert problems_of(err) == [
+        f"mine.xml:{record_line(text, 'f_rud_loe')}:5: 'f_rud_loe' targets 'act_b747_elevator', which is "
+        "not a block of scenario 'sc_mine_rud' (/fesdb/table[mine]/record[f_rud_loe])"]
+
+
+def test_a_solid_jam_beyond_the_actuator_s_stops_is_refused_at_the_fault(tmp_path, capsys):
+    jam = '''<record id="f_rud_jam" type="fault.actuator.solid_jam">
+      <parameter name="onset" value="6" unit="s"/>
+      <parameter name="jam_at" value="position"/>
+      <parameter name="position" value="40" unit="deg"/>
+      <link role="target" to="act_rud"/>
+    </record>
+    <record id="sc_mine_rud"'''
+    rc, err, text = validate(tmp_path, capsys, ('<record id="sc_mine_rud"', jam),
+                             ('<link role="member" to="f_rud_loe"/>', '<link role="member" to="f_rud_jam"/>'))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert line.startswith(f"mine.xml:{record_line(text, 'f_rud_jam')}:")
+    assert "record 'act_rud' (actuator.servo): fault 'f_rud_jam' (fault.actuator.solid_jam): position" in line
+
+
+def test_a_base_step_that_does_not_divide_the_control_laws_sample_time_is_refused(tmp_path, capsys):
+    rc, err, _ = validate(tmp_path, capsys, ('<parameter name="duration" value="15" unit="s"/>\n'
+                                             '      <link role="extends" to="sc_base_longitudinal"/>',
+                                             '<parameter name="duration" value="15" unit="s"/>\n'
+                                             '      <parameter name="base_step" value="0.015" unit="s"/>\n'
+                                             '      <link role="extends" to="sc_base_longitudinal"/>'))
+    assert rc == 2
+    (line,) = problems_of(err)
+    laws = (Path(shipped_database_dir()) / "control_laws.xml").read_text(encoding="utf-8")
+    assert line.startswith(f"{Path(shipped_database_dir()) / 'control_laws.xml'}:{record_line(laws, 'fcl')}:")
+    assert "sample_time" in line and "multiple of the base step 0.015 s" in line
+
+
+def test_a_fault_of_a_type_nothing_computes_is_said_once(tmp_path, capsys):
+    """scenario_problems refuses the type; the assembly of its scenario, which would say it again as a type no
+    block implements, and the campaign's plan are left out."""
+    catalogue = '''<catalogue>
+    <type name="fault.actuator.test_creep">
+      <parameter name="onset" dimension="time" default="0" min="0"/>
+      <role name="target" types="actuator.servo" max="1"/>
+    </type>
+  </catalogue>
+  <table name="mine">'''
+    rc, err, text = validate(tmp_path, capsys, ('<table name="mine">', catalogue),
+                             ('type="fault.actuator.effectiveness"', 'type="fault.actuator.test_creep"'),
+                             ('      <parameter name="effectiveness" value="0.5"/>\n', ""))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert "fault 'f_rud_loe' has type 'fault.actuator.test_creep', which no fault model computes" in line
+
+
+def test_a_duration_that_is_not_a_whole_number_of_base_steps_is_refused(tmp_path, capsys):
+    """15.005 s at 0.01 s: the engine would fly 15 s. Refused by validate at the duration's line, and by the
+    assembly (so fes simulate and a campaign refuse it too)."""
+    from fes.db import load
+    from fes.errors import AssemblyError
+    from fes.graph.assemble import assemble
+
+    given = '<parameter name="duration" value="15.005" unit="s"/>'
+    rc, err, text = validate(tmp_path, capsys,
+                             ('<parameter name="duration" value="15" unit="s"/>\n      <link role="extends" '
+                              'to="sc_base_longitudinal"/>', given + '\n      <link role="extends" '
+                              'to="sc_base_longitudinal"/>'))
+    assert rc == 2
+    why = "scenario 'sc_mine_elev': the duration 15.005 s is not a whole number of base steps (0.01 s): the " \
+        "engine would fly 15 s"
+    assert problems_of(err) == [f"mine.xml:{line_of(text, given)}:7: {why} "
+                                "(/fesdb/table[mine]/record[sc_mine_elev]/parameter[duration])"]
+    db = load([shipped_database_dir(), tmp_path / "mine.xml"])
+    with pytest.raises(AssemblyError) as exc:
+        assemble(db, "sc_mine_elev", 1)
+    (p,) = exc.value.problems
+    assert p.message == why and p.location.line == line_of(text, given)
+    assert main(["simulate", "sc_mine_elev", "--db", str(shipped_database_dir()), "--db", str(tmp_path / "mine.xml"),
+                 "-o", str(tmp_path / "x.h5")]) == 2
+    assert not (tmp_path / "x.h5").exists()
+

@@ -65,17 +65,10 @@ def _load(paths):
 
 
 def cmd_validate(args) -> int:
-    from ..fdd.api import setting_problems
-    from ..fdd.statespace import record_problems
-    from ..graph.assemble import class_port_problems, scenario_problems
-
     import_plugins(args.plugin)  # (a plugin's blocks and fault modes are types validate must know)
     try:
         database = _load([*args.paths, *args.db])
-        # the scenarios as wholes, the state-space designs' filter files, the design records' settings against
-        # their designs' bounds and the ports of the block classes FES does not ship, once every record holds
-        problems = (scenario_problems(database) + record_problems(database) + setting_problems(database)
-                    + class_port_problems(database))
+        problems = database_problems(database)
     except DatabaseError as exc:
         problems = exc.problems
     if problems:
@@ -101,6 +94,47 @@ def cmd_validate(args) -> int:
         print(f"fes validate: OK: {summary['files']} files, {summary['tables']} tables, "
               f"{summary['records']} records, {summary['types']} record types")
     return 0
+
+
+def database_problems(database) -> list:
+    """What ``fes validate`` finds wrong with a database whose records hold, beyond them: the scenarios as
+    wholes, the state-space designs' filter files, the design records' settings against their designs' bounds
+    and the ports of the block classes FES does not ship; then each scenario to fly is assembled as a flight
+    would be (those found wrong already, or holding a record that is, left out: it would only say it again)."""
+    from ..fdd.api import setting_problems
+    from ..fdd.statespace import record_problems
+    from ..graph.assemble import (assembly_problems, class_port_problems, resolve_scenario, scenario_ids,
+                                  scenario_problems)
+
+    flagged: set[str] = set()
+    problems = (scenario_problems(database, flagged) + record_problems(database) + setting_problems(database)
+                + class_port_problems(database))
+    reported = _owners(database, problems)
+    for sid in scenario_ids(database):
+        if sid not in flagged and reported & set(resolve_scenario(database, sid).members):
+            flagged.add(sid)
+    assemblies: dict = {}
+    flown, failed = assembly_problems(database, flagged, assemblies)
+    return problems + flown
+
+
+def _owners(database, problems) -> set[str]:
+    """The records the ``problems`` lie in: in each one's file, the record that begins last at or before its
+    line."""
+    import bisect
+
+    starts: dict[str, list[tuple[int, str]]] = {}
+    for r in database.records.values():
+        starts.setdefault(r.location.file, []).append((r.location.line, r.id))
+    for v in starts.values():
+        v.sort()
+    out = set()
+    for p in problems:
+        records = starts.get(p.location.file, [])
+        i = bisect.bisect_right(records, (p.location.line, "\uffff")) - 1
+        if i >= 0:
+            out.add(records[i][1])
+    return out
 
 
 def _json_value(v):

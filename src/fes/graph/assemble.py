@@ -18,6 +18,7 @@ line, before any step runs.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
@@ -25,7 +26,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 
 from ..db.model import Database, Record, RecordType
-from ..errors import AssemblyError, FesError, Location, Problem, ProblemList, from_user_code, raised
+from ..errors import AssemblyError, FesError, Location, Problem, ProblemList, ProblemsError, from_user_code, raised
 from .block import Block, BlockContext, Params, block_class
 from .graph import Graph
 
@@ -54,10 +55,22 @@ class Scenario:
     rewires: dict[tuple[str, str], str]
     initial: str | None
     location: Location
-    #: for each parameter, the scenario record of the chain that set it and its line, as messages name it
-    #: (``scenario 'sc_x', fesdb/scenarios.xml:89:7``; a catalogue default: ``scenario 'sc_x', the
-    #: catalogue's default``)
-    origins: dict[str, str] = field(default_factory=dict)
+    #: parameter name -> the scenario record of the chain that gives the value it flies with, and where that
+    #: record writes it (None: the catalogue's default)
+    origins: dict[str, tuple[str, Location | None]] = field(default_factory=dict)
+
+    def origin(self, name: str) -> str:
+        """Where parameter ``name`` was set, as messages name it (``scenario 'sc_x', fesdb/scenarios.xml:89:7``;
+        ``scenario 'sc_x', the catalogue's default``), or ""."""
+        if name not in self.origins:
+            return ""
+        rid, where = self.origins[name]
+        return f"scenario {rid!r}, {where if where is not None else 'the catalogue' + chr(39) + 's default'}"
+
+    def location_of(self, name: str) -> Location:
+        """The line that sets parameter ``name``; the scenario's own record's for a catalogue default."""
+        where = self.origins.get(name, ("", None))[1]
+        return where if where is not None else self.location
 
     @property
     def base_step(self) -> float:
@@ -66,7 +79,7 @@ class Scenario:
     @property
     def base_step_origin(self) -> str:
         """Where the base step was set (see :attr:`origins`), or ""."""
-        return self.origins.get("base_step", "")
+        return self.origin("base_step")
 
     @property
     def duration(self) -> float:
@@ -206,14 +219,14 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
     parameters: dict[str, object] = {}
     rewires: dict[tuple[str, str], str] = {}
     initial = None
-    origins: dict[str, str] = {}
+    origins: dict[str, tuple[str, Location | None]] = {}
     for r in reversed(chain):  # base first, so the child's settings win
         for name, p in r.parameters.items():
             if p.origin == "default" and name in parameters:
                 continue  # a catalogue default of the child does not override what a parent gives
             parameters[name] = p.value
-            where = "the catalogue's default" if p.origin == "default" or not p.location.line else str(p.location)
-            origins[name] = f"scenario {r.id!r}, {where}"
+            where = None if p.origin == "default" or not p.location.line else p.location
+            origins[name] = (r.id, where)
         for link in r.links:
             if link.role == "member":
                 for m in _expand_member(db, link.to, link.location, []):
@@ -227,58 +240,86 @@ def resolve_scenario(db: Database, scenario_id: str) -> Scenario:
     return Scenario(scenario_id, record, members, parameters, rewires, initial, record.location, origins)
 
 
-def scenario_problems(db: Database) -> list[Problem]:
+def steps_problem(duration: float, base_step: float) -> str | None:
+    """Why a flight of ``duration`` is not a whole number of base steps (the engine flies whole steps, so it
+    would fly another duration than the one asked for, silently), or None."""
+    steps = round(duration / base_step) if np.isfinite(duration) and base_step > 0 else 0
+    if steps >= 1 and math.isclose(steps * base_step, duration, rel_tol=1e-9):
+        return None
+    if steps < 1:
+        return (f"the duration {duration:g} s is not a whole number of base steps: it is shorter than one "
+                f"({base_step:g} s)")
+    return (f"the duration {duration:g} s is not a whole number of base steps ({base_step:g} s): the engine would "
+            f"fly {steps * base_step:g} s")
+
+
+def duration_problem(scenario: Scenario) -> Problem | None:
+    """A scenario whose duration is not a whole number of its base steps (:func:`steps_problem`), at the line
+    of the duration (or of the base step, where the scenario gives that and takes its duration from a base)."""
+    why = steps_problem(scenario.duration, scenario.base_step)
+    if why is None:
+        return None
+
+    def own(name):
+        p = scenario.record.parameters.get(name)
+        return p is not None and p.origin != "default"
+
+    where = scenario.location_of("duration")
+    if own("base_step") and not own("duration"):  # its own base step against an inherited duration: its line
+        where = scenario.location_of("base_step")
+    return Problem(where, f"scenario {scenario.id!r}: {why}", "duration")
+
+
+def scenario_problems(db: Database, flagged: set[str] | None = None) -> list[Problem]:
     """What makes a scenario of ``db`` (every one to fly) wrong as a whole, beyond its records' own checks: an
-    ``extends`` chain or a group that does not resolve; an initial condition its initialiser refuses at the
-    nominal values (those registered with ``validate``: a trim outside the aircraft's envelope, or with none);
-    and a fault whose onset, every value its draws may take, falls at or after the end of the flight (its runs
-    would fly fault-free)."""
+    ``extends`` chain or a group that does not resolve; a duration that is not a whole number of base steps; an
+    initial condition its initialiser refuses at the nominal values (those registered with ``validate``: a trim
+    outside the aircraft's envelope, or with none); a fault of a type nothing computes; and a fault whose onset,
+    every value its draws may take, falls at or after the end of the flight (its runs would fly fault-free).
+    The scenarios found wrong go into ``flagged`` (those whose assembly would only say it again)."""
     problems: list[Problem] = []
-    initialised: set[str] = set()  # initial records already checked (scenarios share them)
-    faulty_types: set[str] = set()  # fault records already checked
+    flagged = set() if flagged is None else flagged
+    initialised: dict[str, Problem | None] = {}  # initial record -> its problem (scenarios share them)
+    typed: dict[str, Problem | None] = {}  # fault record -> the problem of its type
     for sid in scenario_ids(db):
         record = db[sid]
         try:
             sc = resolve_scenario(db, sid)
         except AssemblyError as exc:
             problems.extend(exc.problems)
+            flagged.add(sid)
             continue
+        found: list[Problem] = []
         for rid in sc.members:  # a fault no model computes and no block (a plugin's) implements
             rec = db.records.get(rid)
-            if rec is not None and rec.type.startswith("fault.") and rid not in faulty_types:
-                faulty_types.add(rid)
-                problem = fault_type_problem(rec)
-                if problem:
-                    problems.append(Problem(rec.location, problem, "type"))
+            if rec is not None and rec.type.startswith("fault."):
+                if rid not in typed:
+                    why = fault_type_problem(rec)
+                    typed[rid] = Problem(rec.location, why, "type") if why else None
+                    found.extend([typed[rid]] if why else [])
+                elif typed[rid] is not None:
+                    flagged.add(sid)  # (said at its first scenario)
+        steps = duration_problem(sc) if "duration" in sc.parameters else None
+        if steps is not None:
+            found.append(steps)
         initial = db.records.get(sc.initial) if sc.initial else None
         if initial is not None and initial.id not in initialised:
-            initialised.add(initial.id)
+            initialised[initial.id] = None
             start = initialiser_for(initial.type, validated=True)
             try:
                 if start is not None:
                     start(initial, db, {}, sc.members, 1)
             except FesError as exc:
                 where = exc.location if getattr(exc, "location", None) else initial.location
-                problems.append(Problem(where, f"scenario {record.id!r}: {exc.message}", "initial"))
-        if "duration" not in sc.parameters:
-            continue
-        for rid in sc.members:
-            fault = db.records.get(rid)
-            onset = None if fault is None or not fault.type.startswith("fault.") else fault.parameters.get("onset")
-            if onset is None or onset.is_text:
-                continue
-            unc, nominal = onset.uncertainty, float(np.asarray(onset.value))
-            if unc is None:
-                earliest, shown = nominal, f"{nominal:g} s"
-            elif "low" in unc.args or unc.distribution == "choice":  # draws bounded below
-                earliest = float(np.min(unc.args["low" if "low" in unc.args else "values"]))
-                shown = f"{nominal:g} s (drawn from {earliest:g} s)"
-            else:  # a draw may fall anywhere
-                continue
-            if earliest >= sc.duration:
-                problems.append(Problem(onset.location, f"scenario {record.id!r}: fault {rid!r} begins at {shown}, "
-                                        f"at or after the end of the flight ({sc.duration:g} s): its runs would "
-                                        "fly fault-free", "onset"))
+                initialised[initial.id] = Problem(where, f"scenario {record.id!r}: {exc.message}", "initial")
+                found.append(initialised[initial.id])
+        elif initial is not None and initialised[initial.id] is not None:
+            flagged.add(sid)
+        if "duration" in sc.parameters:
+            found.extend(onset_problems(db, sc, sc.duration))
+        if found:
+            flagged.add(sid)
+            problems.extend(found)
     return problems
 
 
@@ -302,6 +343,60 @@ def _block_problems(exc: FesError, rec: Record) -> list[Problem]:
         else:
             out.append(Problem(p.location, f"{p.message} (in {own}, {rec.location})", p.code))
     return out
+
+
+def onset_problems(db: Database, sc: Scenario, duration: float, where: Location | None = None,
+                   why: str = "") -> list[Problem]:
+    """The faults of scenario ``sc`` whose onset, every value its draws may take, falls at or after
+    ``duration`` (its runs would fly fault-free), each at its onset's line or at ``where`` (a campaign's
+    duration), ``why`` saying whose duration it is where it is not the scenario's."""
+    problems = []
+    for rid in sc.members:
+        fault = db.records.get(rid)
+        onset = None if fault is None or not fault.type.startswith("fault.") else fault.parameters.get("onset")
+        if onset is None or onset.is_text:
+            continue
+        unc, nominal = onset.uncertainty, float(np.asarray(onset.value))
+        if unc is None:
+            earliest, shown = nominal, f"{nominal:g} s"
+        elif "low" in unc.args or unc.distribution == "choice":  # draws bounded below
+            earliest = float(np.min(unc.args["low" if "low" in unc.args else "values"]))
+            shown = f"{nominal:g} s (drawn from {earliest:g} s)"
+        else:  # a draw may fall anywhere
+            continue
+        if earliest >= duration:
+            problems.append(Problem(where or onset.location, f"scenario {sc.id!r}: fault {rid!r} begins at {shown}, "
+                                    f"at or after the end of the flight ({duration:g} s{why}): its runs would "
+                                    "fly fault-free", "onset"))
+    return problems
+
+
+def assembly_problems(db: Database, skip: set[str] = frozenset(),
+                      assemblies: dict | None = None) -> tuple[list[Problem], set[str]]:
+    """``fes validate``'s assembly of each scenario to fly, but those of ``skip`` (found wrong already), as
+    ``fes simulate`` builds it: at its nominal values, one run. What the assembly refuses (a fault's target
+    that is not a block of the scenario, a block's parameters its class refuses, a base step that does not
+    divide a sample time, an unconnected input) is returned once each with the scenarios it stopped, and each
+    assembly that holds goes into ``assemblies`` under ``(scenario, ())`` (what
+    :func:`fes.campaign.runner.plan_campaign` probes a scenario with, no design added)."""
+    problems: dict[Problem, None] = {}  # (in order, once: scenarios share their members)
+    failed: set[str] = set()
+    for sid in scenario_ids(db):
+        if sid in skip:
+            continue
+        try:
+            asm = assemble(db, sid, 1)
+        except ProblemsError as exc:
+            problems.update(dict.fromkeys(exc.problems))
+        except FesError as exc:
+            where = exc.location if exc.location is not None else db[sid].location
+            problems[Problem(where, f"scenario {sid!r}: {exc.message}", "assembly")] = None
+        else:
+            if assemblies is not None:
+                assemblies[(sid, ())] = asm
+            continue
+        failed.add(sid)
+    return list(problems), failed
 
 
 def fault_type_problem(rec: Record) -> str | None:
@@ -398,6 +493,9 @@ def assemble(
         noise = unit_points is not None
         quiet = nominal_rows
     problems = ProblemList()
+    steps = duration_problem(scenario)
+    if steps is not None:
+        problems.add(steps.location, steps.message, steps.code)
 
     # Which members are blocks and which are attached to a block.
     block_ids: list[str] = []
@@ -408,8 +506,13 @@ def assemble(
             block_ids.append(rid)
             continue
         targets = rec.role_links("target")
+        role = db.types[rec.type].role_specs.get("target") if rec.type in db.types else None
         if targets:
             attached.setdefault(targets[0].to, []).append(rec)
+        elif role is not None:  # (a fault, a manoeuvre: a record that acts on the block it targets)
+            kinds = f", a record of type {' or '.join(role.types)}" if role.types else ""
+            problems.add(rec.location, f"record {rid!r} ({rec.type}) has no target: link it to the block it acts "
+                         f"on (<link role=\"target\" to=\"RECORD_ID\"/>{kinds})", "link")
         else:
             problems.add(rec.location, f"record {rid!r} has type {rec.type!r}, for which no block is registered "
                          f"(and it has no target to attach to): {_PLUGIN_HINT}", "type")
@@ -477,6 +580,12 @@ def assemble(
                            base_step_origin=scenario.base_step_origin)
         try:
             block: Block = block_class(rec.type)(_params(rec, values, n), ctx)
+        except ProblemsError as exc:  # each at its own line where it has one (an attached fault's)
+            for p in exc.problems:
+                problems.add(rec.location if p.location == Location() else p.location,
+                             f"record {rid!r} ({rec.type}): {p.message}",
+                             p.code if p.code != "invalid" else "parameter")
+            continue
         except FesError as exc:
             problems.extend(_block_problems(exc, rec))
             continue
