@@ -208,3 +208,99 @@ def test_a_duration_that_is_not_a_whole_number_of_base_steps_is_refused(tmp_path
                  "-o", str(tmp_path / "x.h5")]) == 2
     assert not (tmp_path / "x.h5").exists()
 
+
+# -- a campaign is planned as fes campaign run plans it --------------------------------------------------------
+
+def test_a_campaign_of_an_abstract_scenario_is_refused_at_its_link(tmp_path, capsys):
+    link = '<link role="scenario" to="sc_base_lateral_calm"/>'
+    rc, err, text = validate(tmp_path, capsys, ('<link role="scenario" to="sc_mine_rud"/>', link))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert line.startswith(f"mine.xml:{line_of(text, link)}:")
+    assert "campaign 'mine' links 'sc_base_lateral_calm': scenario 'sc_base_lateral_calm' is abstract" in line
+
+
+def test_a_campaign_s_design_that_is_no_design_is_refused_at_its_link(tmp_path, capsys):
+    link = '<link role="design" to="act_rud"/>'
+    rc, err, text = validate(tmp_path, capsys, ('<link role="design" to="hinf_global"/>', link))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert line.startswith(f"mine.xml:{line_of(text, link)}:") and line.endswith(
+        ": campaign 'mine': design 'act_rud' is a 'actuator.servo' block, not an FDD design (no alarm_names and "
+        "'alarms' output) (/fesdb/table[my_campaigns]/record[mine]/link[design])")
+
+
+def test_a_grid_dimension_that_is_not_uncertain_is_refused_at_the_grid(tmp_path, capsys):
+    grid = '<parameter name="grid" value="f_nosuch.position=3"/>'
+    rc, err, text = validate(tmp_path, capsys, ('value="lhs"', 'value="grid"'),
+                             ('<parameter name="seed" value="777"/>', grid))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert line.startswith(f"mine.xml:{line_of(text, grid)}:")
+    assert "campaign 'mine': grid dimension 'f_nosuch.position' is not an uncertain dimension of scenario " \
+        "'sc_mine_elev'; its dimensions are: " in line
+
+
+def test_a_log_pattern_that_matches_no_signal_is_refused_at_the_log(tmp_path, capsys):
+    log = '<parameter name="log" value="act_*.surface rcam.phi rcam.qq"/>'
+    rc, err, text = validate(tmp_path, capsys, ('<parameter name="log" value="act_*.surface rcam.phi rcam.q"/>', log))
+    assert rc == 2
+    assert problems_of(err) == [
+        f"mine.xml:{line_of(text, log)}:7: campaign 'mine': log pattern 'rcam.qq' matches no signal of any of its "
+        "scenarios (sc_mine_elev, sc_mine_rud) (/fesdb/table[my_campaigns]/record[mine]/parameter[log])"]
+
+
+def test_a_campaign_duration_that_ends_before_every_onset_is_refused(tmp_path, capsys):
+    """A campaign's duration of 3 s cuts the flights before the faults' earliest onset (5 s) and within the
+    requirement's masking time (5 s): the runs would fly fault-free and score nothing. fes validate and the
+    campaign's plan (fes campaign run) refuse it, at the campaign's duration and at the requirement's masking."""
+    from fes.campaign.runner import plan_campaign
+    from fes.campaign.spec import CampaignError, CampaignSpec
+    from fes.db import load
+
+    given = '<parameter name="duration" value="3" unit="s"/>'
+    rc, err, text = validate(tmp_path, capsys, ('<parameter name="seed" value="777"/>',
+                                                '<parameter name="seed" value="777"/>\n      ' + given))
+    assert rc == 2
+    requirements = (Path(shipped_database_dir()) / "requirements.xml").read_text(encoding="utf-8")
+    start = requirements.index('<record id="req_jamming"')
+    record = requirements[start:requirements.index("</record>", start)]
+    masking = record_line(requirements, "req_jamming") + line_of(record, '<parameter name="masking_time"') - 1
+    assert problems_of(err) == [
+        f"mine.xml:{line_of(text, given)}:7: scenario 'sc_mine_elev': fault 'f_elev_jam' begins at 6 s (drawn from "
+        "5 s), at or after the end of the flight (3 s, the duration of campaign 'mine'): its runs would fly "
+        "fault-free (/fesdb/table[my_campaigns]/record[mine]/parameter[duration])",
+        f"{Path(shipped_database_dir()) / 'requirements.xml'}:{masking}:7: campaign 'mine': the masking time 5 s of "
+        "requirement 'req_jamming' is not shorter than the flight of scenario 'sc_mine_elev' (3 s): no alarm of its "
+        "runs would count (/fesdb/table[requirements]/record[req_jamming]/parameter[masking_time])"]
+    db = load([shipped_database_dir(), tmp_path / "mine.xml"])
+    with pytest.raises(CampaignError, match="its runs would fly fault-free"):
+        plan_campaign(db, CampaignSpec.from_db(db, "mine"))
+
+
+def test_a_campaign_duration_that_is_not_a_whole_number_of_base_steps_is_refused(tmp_path, capsys):
+    given = '<parameter name="duration" value="10.004" unit="s"/>'
+    rc, err, text = validate(tmp_path, capsys, ('<parameter name="seed" value="777"/>',
+                                                '<parameter name="seed" value="777"/>\n      ' + given))
+    assert rc == 2
+    (line,) = problems_of(err)
+    assert line.startswith(f"mine.xml:{line_of(text, given)}:7: campaign 'mine', scenario 'sc_mine_elev': the "
+                           "duration 10.004 s is not a whole number of base steps (0.01 s): the engine would fly 10 s")
+
+
+def test_a_campaign_masking_time_that_masks_the_whole_flight_is_refused(tmp_path, capsys):
+    """The campaign's masking time scores a scenario whose requirement gives none (req_disturbance); at the
+    flight's 15 s or more no alarm would count. Where the requirement gives its own (req_jamming's 5 s), that
+    one applies, and the campaign's is no mistake there."""
+    given = '<parameter name="masking_time" value="20" unit="s"/>'
+    masking = ('<parameter name="masking_time" value="2" unit="s"/>', given)
+    rc, err, text = validate(tmp_path, capsys, masking)
+    assert rc == 0, err
+    rc, err, text = validate(tmp_path, capsys, masking, (
+        '<link role="member" to="f_rud_loe"/>\n      <link role="requirement" to="req_jamming"/>',
+        '<link role="member" to="f_rud_loe"/>\n      <link role="requirement" to="req_disturbance"/>'))
+    assert rc == 2
+    assert problems_of(err) == [
+        f"mine.xml:{line_of(text, given)}:7: campaign 'mine': the masking time 20 s is not shorter than the flight of "
+        "scenario 'sc_mine_rud' (15 s): no alarm of its runs would count "
+        "(/fesdb/table[my_campaigns]/record[mine]/parameter[masking_time])"]

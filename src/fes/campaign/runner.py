@@ -29,13 +29,13 @@ import numpy as np
 
 from .. import __version__
 from ..db.model import Database
-from ..errors import UsageError
+from ..errors import Problem, UsageError
 from ..paths import format_of
 from ..plugins import import_plugins
 from . import sampling as csampling
 from .chunks import Group, Layout, layout
 from .executors import Executor, WorkerPayload, make_executor
-from .spec import CampaignError, CampaignSpec, record_to_dict
+from .spec import CampaignError, CampaignSpec, parameter_location, record_to_dict
 from .store import FORMAT, PartsFolder, ShardInfo, driving, merge, parts_dir, write_shard
 from .worker import ChunkTask, design_info, is_design, sampled_ids
 
@@ -193,21 +193,57 @@ def _plugin_hashes(graphs) -> dict[str, list[str]]:
 
     ours = Path(fes_init).resolve().parent
     out: dict[str, list[str]] = {}
+    seen: set[tuple[type, bool]] = set()  # (each class once: a graph holds many blocks of one, a campaign many graphs)
     for graph in graphs:
         for b in graph.blocks.values():
+            design = is_design(b)
+            if (type(b), design) in seen:
+                continue
+            seen.add((type(b), design))
             f = source_file(type(b))
-            if f is None or is_design(b) or b.type_name in out or Path(f).resolve().is_relative_to(ours):
+            if f is None or design or b.type_name in out or Path(f).resolve().is_relative_to(ours):
                 continue
             out[b.type_name] = _hashes(dict.fromkeys([Path(f), *imported_beside(f)]))
     return out
 
 
-def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
-    """Probe the scenarios and lay out every run and chunk of ``spec``."""
+def _flight_problems(db: Database, spec: CampaignSpec, sc, duration: float) -> list[Problem]:
+    """What makes the flights of scenario ``sc`` in campaign ``spec`` (``duration`` long) not what the campaign
+    says: a duration of the campaign's that is not a whole number of the scenario's base steps or that ends
+    before every onset of one of its faults (its runs would fly fault-free); a masking time that masks the whole
+    flight (the scenario's requirement's, where it gives one, which the figures of merit apply instead of the
+    campaign's)."""
+    from ..graph.assemble import onset_problems, steps_problem
+
+    problems = []
+    if spec.duration is not None:
+        where = parameter_location(db, spec, "duration")
+        why = steps_problem(duration, sc.base_step)
+        if why is not None:
+            problems.append(Problem(where, f"campaign {spec.id!r}, scenario {sc.id!r}: {why}", "duration"))
+        problems.extend(onset_problems(db, sc, duration, where, f", the duration of campaign {spec.id!r}"))
+    # the masking time that scores the runs: the scenario's requirement's where it gives one, else the campaign's
+    reqs = _requirements(db, sc.record)
+    own = db[reqs[0]].parameters.get("masking_time") if reqs else None
+    if own is not None and own.origin != "default":
+        masking, where, whose = float(np.asarray(own.value)), own.location, f" of requirement {reqs[0]!r}"
+    else:
+        masking, where, whose = spec.masking_time, parameter_location(db, spec, "masking_time"), ""
+    if masking >= duration:
+        problems.append(Problem(where, f"campaign {spec.id!r}: the masking time {masking:g} s{whose} is not shorter "
+                                f"than the flight of scenario {sc.id!r} ({duration:g} s): no alarm of its runs would "
+                                "count", "masking_time"))
+    return problems
+
+
+def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) -> Plan:
+    """Probe the scenarios and lay out every run and chunk of ``spec``. ``probes`` holds the assemblies made so
+    far, by ``(scenario, designs)`` (one nominal run, the designs added): those of a scenario alone may come
+    from :func:`fes.graph.assemble.assembly_problems`, and those this makes go into it."""
     from ..db import sampling
     from ..graph.assemble import assemble
 
-    probes: dict[tuple[str, tuple[str, ...]], object] = {}
+    probes = {} if probes is None else probes
 
     def probe(sid: str, designs: tuple[str, ...]):
         key = (sid, designs)
@@ -222,13 +258,21 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
         if block is None or not is_design(block):
             what = "is not a block of the assembled scenario" if block is None else \
                 f"is a {block.type_name!r} block, not an FDD design (no alarm_names and 'alarms' output)"
-            raise CampaignError.single(f"campaign {spec.id!r}: design {d!r} {what}", spec.location)
+            raise CampaignError.single(f"campaign {spec.id!r}: design {d!r} {what}",
+                                       parameter_location(db, spec, "design", d))
         (closed if getattr(block, "closed_loop", False) else passive).append(d)
     groups: list[Group] = []
     if passive or not spec.designs:
         groups.append(Group(0, tuple(passive), False))
     for d in closed:
         groups.append(Group(len(groups), (d,), True))
+
+    dicts: dict[str, dict] = {}  # record -> record_to_dict (the scenarios share most of their members)
+
+    def as_dict(rid: str) -> dict:
+        if rid not in dicts:
+            dicts[rid] = record_to_dict(db[rid])
+        return dicts[rid]
 
     designs: dict[str, dict] = {}
     code: dict[str, list[str]] = {}  # design -> hashes of the files its results depend on besides the database
@@ -268,12 +312,15 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
                 if not (np.isfinite(duration) and duration > 0):
                     raise CampaignError.single(f"scenario {sid!r}: duration must be positive, got {duration}",
                                                sc.location)
+                flights = _flight_problems(db, spec, sc, duration)
+                if flights:
+                    raise CampaignError(flights)
                 sp = ScenarioPlan(
                     id=sid, index=si, duration=float(duration), base_step=float(sc.base_step),
                     decimation=int(spec.decimation or sc.decimation), dimensions=list(dims), group_dimensions={},
-                    logs={}, units={}, designs={}, parameters={}, record=record_to_dict(sc.record),
-                    members=[record_to_dict(db[m]) for m in sc.members],
-                    requirements=[record_to_dict(db[r]) for r in _requirements(db, sc.record)])
+                    logs={}, units={}, designs={}, parameters={}, record=as_dict(sc.record.id),
+                    members=[as_dict(m) for m in sc.members],
+                    requirements=[as_dict(r) for r in _requirements(db, sc.record)])
             sp.group_dimensions[g.index] = dims
             sp.dimensions.extend(d for d in dims if d not in sp.dimensions)
             sp.logs[g.index] = log
@@ -285,7 +332,7 @@ def plan_campaign(db: Database, spec: CampaignSpec) -> Plan:
     missing = [pat for pat in spec.log if pat not in matched]
     if missing:
         raise CampaignError.single(f"campaign {spec.id!r}: log pattern {missing[0]!r} matches no signal of any of "
-                                   f"its scenarios ({', '.join(spec.scenarios)})", spec.location)
+                                   f"its scenarios ({', '.join(spec.scenarios)})", parameter_location(db, spec, "log"))
     lay = layout(spec, groups)
     for sp in scenarios:
         cases = lay.sampled_cases(sp.index)

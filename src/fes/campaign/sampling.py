@@ -27,7 +27,7 @@ import numpy as np
 
 from ..db.model import Database
 from ..graph.block import stream_id
-from .spec import CampaignError, CampaignSpec
+from .spec import CampaignError, CampaignSpec, parameter_location
 
 #: distributions (and joint kinds) without a bounded support: a grid cannot span them end to end
 UNBOUNDED = {"normal", "lognormal"}
@@ -95,13 +95,13 @@ def grid_points(spec: CampaignSpec, scenario_id: str, names: list[str], cases: n
             known = ", ".join(names) or "(none: the scenario has no uncertain parameter)"
             raise CampaignError.single(
                 f"campaign {spec.id!r}: grid dimension {axis.dimension!r} is not an uncertain dimension of scenario "
-                f"{scenario_id!r}; its dimensions are: {known}", spec.location)
+                f"{scenario_id!r}; its dimensions are: {known}", parameter_location(db, spec, "grid"))
         kind = distribution_of(db, axis.dimension) if db is not None else None
         if kind in UNBOUNDED:
             raise CampaignError.single(
                 f"campaign {spec.id!r}: grid dimension {axis.dimension!r} has a {kind} distribution, which is "
                 "unbounded; a grid spans a dimension's support end to end, so give it a bounded one (uniform, "
-                "truncnormal, choice, or a polygon or table joint)", spec.location)
+                "truncnormal, choice, or a polygon or table joint)", parameter_location(db, spec, "grid"))
         cols.append(names.index(axis.dimension))
     points = random_points(len(names), spec.seed, cases)
     levels = np.array(list(itertools.product(*(a.points() for a in spec.grid))), dtype=float)

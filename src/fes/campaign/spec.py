@@ -362,6 +362,19 @@ def record_to_dict(record: Record) -> dict:
     return out
 
 
+def parameter_location(db: Database | None, spec: CampaignSpec, name: str, to: str | None = None) -> Location:
+    """The line of the campaign record's parameter ``name`` (with ``to``: of its link in the role ``name`` to
+    ``to``), where the record gives it; else the record's."""
+    rec = db.records.get(spec.id) if db is not None else None
+    if rec is None or rec.location != spec.location:  # (a spec made in Python)
+        return spec.location
+    if to is not None:
+        links = [lk for lk in rec.role_links(name) if lk.to == to]
+        return links[0].location if links and links[0].location != Location() else spec.location
+    p = rec.parameters.get(name)
+    return p.location if p is not None and p.origin != "default" and p.location != Location() else spec.location
+
+
 def campaigns(db: Database) -> list[CampaignSpec | CampaignError]:
     """Every campaign of ``db``, checked (a record that fails its check is given as its error)."""
     out = []

@@ -100,7 +100,9 @@ def database_problems(database) -> list:
     """What ``fes validate`` finds wrong with a database whose records hold, beyond them: the scenarios as
     wholes, the state-space designs' filter files, the design records' settings against their designs' bounds
     and the ports of the block classes FES does not ship; then each scenario to fly is assembled as a flight
-    would be (those found wrong already, or holding a record that is, left out: it would only say it again)."""
+    would be, and each campaign planned as its run would be, with the scenarios' assemblies (those found wrong
+    already, or holding a record that is, left out: they would only say it again)."""
+    from ..campaign.checks import campaign_problems
     from ..fdd.api import setting_problems
     from ..fdd.statespace import record_problems
     from ..graph.assemble import (assembly_problems, class_port_problems, resolve_scenario, scenario_ids,
@@ -115,7 +117,8 @@ def database_problems(database) -> list:
             flagged.add(sid)
     assemblies: dict = {}
     flown, failed = assembly_problems(database, flagged, assemblies)
-    return problems + flown
+    planned = campaign_problems(database, assemblies, flagged | failed, reported)
+    return problems + flown + planned
 
 
 def _owners(database, problems) -> set[str]:
