@@ -148,7 +148,7 @@ def test_a_solid_jam_beyond_the_actuator_s_stops_is_refused_at_the_fault(tmp_pat
     assert rc == 2
     (line,) = problems_of(err)
     assert line.startswith(f"mine.xml:{record_line(text, 'f_rud_jam')}:")
-    assert "record 'act_rud' (actuator.servo): fault 'f_rud_jam' (fault.actuator.solid_jam): position" in line
+    assert "fault 'f_rud_jam' (fault.actuator.solid_jam) on 'act_rud' (actuator.servo): position" in line
 
 
 def test_a_base_step_that_does_not_divide_the_control_laws_sample_time_is_refused(tmp_path, capsys):

@@ -580,13 +580,7 @@ def assemble(
                            base_step_origin=scenario.base_step_origin)
         try:
             block: Block = block_class(rec.type)(_params(rec, values, n), ctx)
-        except ProblemsError as exc:  # each at its own line where it has one (an attached fault's)
-            for p in exc.problems:
-                problems.add(rec.location if p.location == Location() else p.location,
-                             f"record {rid!r} ({rec.type}): {p.message}",
-                             p.code if p.code != "invalid" else "parameter")
-            continue
-        except FesError as exc:
+        except FesError as exc:  # each problem at its own line where it has one (an attached fault's)
             problems.extend(_block_problems(exc, rec))
             continue
         except Exception as exc:  # a plugin's block: its file and line (in FES's own, a bug with its traceback)
