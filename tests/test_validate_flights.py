@@ -168,18 +168,18 @@ def test_a_fault_of_a_type_nothing_computes_is_said_once(tmp_path, capsys):
     """scenario_problems refuses the type; the assembly of its scenario, which would say it again as a type no
     block implements, and the campaign's plan are left out."""
     catalogue = '''<catalogue>
-    <type name="fault.actuator.test_creep">
+    <type name="fault.actuator.test_unmodelled">
       <parameter name="onset" dimension="time" default="0" min="0"/>
       <role name="target" types="actuator.servo" max="1"/>
     </type>
   </catalogue>
   <table name="mine">'''
     rc, err, text = validate(tmp_path, capsys, ('<table name="mine">', catalogue),
-                             ('type="fault.actuator.effectiveness"', 'type="fault.actuator.test_creep"'),
+                             ('type="fault.actuator.effectiveness"', 'type="fault.actuator.test_unmodelled"'),
                              ('      <parameter name="effectiveness" value="0.5"/>\n', ""))
     assert rc == 2
     (line,) = problems_of(err)
-    assert "fault 'f_rud_loe' has type 'fault.actuator.test_creep', which no fault model computes" in line
+    assert "fault 'f_rud_loe' has type 'fault.actuator.test_unmodelled', which no fault model computes" in line
 
 
 def test_a_duration_that_is_not_a_whole_number_of_base_steps_is_refused(tmp_path, capsys):
