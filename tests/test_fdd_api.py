@@ -810,3 +810,27 @@ def test_validate_refuses_an_unstable_filter_as_check_design_fails_it(tmp_path, 
     assert f"{path}:4:5: design record 'ss_rhp': the filter's largest eigenvalue is 1.01005 {grow}" in err, err
     assert f"{path}:13:5: design record 'ss_disc': the filter's largest eigenvalue is 1.01 {grow}" in err, err
     assert "ss_integ" not in err and "ss_ok" not in err and "fes validate: 2 problems" in err
+
+
+def test_a_campaign_is_told_of_an_unstable_filter_it_flies(tmp_path):
+    """validate refuses the record; a campaign run without validate flies it, but says so before it does."""
+    from dataclasses import replace
+
+    from fes.campaign.runner import plan_campaign
+    from fes.campaign.spec import CampaignSpec
+    from fes.db import load, shipped_database_dir
+
+    path, bus = tmp_path / "ss.xml", '      <link role="bus" to="bus"/>'
+    path.write_text(f"""<?xml version="1.0" encoding="UTF-8"?>
+<fesdb xmlns="urn:fes:fesdb:1" format="1.0" revision="t">
+{STATESPACE.format(rid="ss_grow", file=_filter(tmp_path, 1.01, 0.02), extra=bus)}
+{STATESPACE.format(rid="ss_fine", file=_filter(tmp_path, 0.5, 0.02), extra=bus).replace('"filters"', '"more"')}
+</fesdb>
+""")
+    db = load([shipped_database_dir(), path])
+    spec = CampaignSpec.from_db(db, "benchmark")
+    plan = plan_campaign(db, replace(spec, designs=("ss_grow", "ss_fine"), scenarios=spec.scenarios[:1]))
+    unstable = [n for n in plan.notes if "outside the unit circle" in n]
+    assert unstable == ["design 'ss_grow': the filter's largest eigenvalue is 1.01 in modulus, outside the unit "
+                        "circle: its residuals grow without bound (at its sample time, 0.02 s); fes check-design "
+                        "fails it and fes validate refuses its record"]

@@ -158,6 +158,22 @@ def _requirements(db: Database, record) -> list[str]:
     return []
 
 
+def _unstable_filter(block) -> str | None:
+    """A note for a state-space design whose filter is unstable (its residuals grow without bound: check-design
+    fails it and validate refuses its record, but a campaign flies what it is given), or None."""
+    from ..fdd.conformance import unstable_message
+    from ..fdd.statespace import StateSpaceDesign, stability
+
+    design = getattr(block, "design", None)
+    if not isinstance(design, StateSpaceDesign):
+        return None
+    verdict, radius = stability(design.filter)
+    if verdict != "unstable":
+        return None
+    return (f"design {block.name!r}: {unstable_message(radius)} (at its sample time, {design.sample_time:g} s); "
+            "fes check-design fails it and fes validate refuses its record")
+
+
 def _source_hashes(block) -> list[str]:
     """SHA-256 of each file a design block's results depend on besides its record (its ``sources()``: the
     team's module, a filter file), or of its class's module for a design block of another kind."""
@@ -275,6 +291,7 @@ def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) 
         return dicts[rid]
 
     designs: dict[str, dict] = {}
+    notes: list[str] = []  # what the campaign should be told before it flies (it flies all the same)
     code: dict[str, list[str]] = {}  # design -> hashes of the files its results depend on besides the database
     matched: set[str] = set()  # the log patterns that matched a signal
     scenarios = []
@@ -292,6 +309,10 @@ def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) 
             moved |= {q for q in getattr(db, "derived_order", ()) if q.split(".", 1)[0] in ids}
             found = [b for b in blocks.values() if is_design(b)]
             for b in found:
+                if b.name not in designs:
+                    unstable = _unstable_filter(b)
+                    if unstable:
+                        notes.append(unstable)
                 designs.setdefault(b.name, design_info(b))
                 code.setdefault(b.name, _source_hashes(b))
             outputs = [f"{b}.{p}" for b, blk in blocks.items() for p in blk.outputs]
@@ -353,7 +374,6 @@ def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) 
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
     h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
-    notes = []
     for g in groups:
         if not g.closed_loop:
             continue
