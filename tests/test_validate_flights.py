@@ -160,8 +160,11 @@ def test_a_base_step_that_does_not_divide_the_control_laws_sample_time_is_refuse
     assert rc == 2
     (line,) = problems_of(err)
     laws = (Path(shipped_database_dir()) / "control_laws.xml").read_text(encoding="utf-8")
-    assert line.startswith(f"{Path(shipped_database_dir()) / 'control_laws.xml'}:{record_line(laws, 'fcl')}:")
-    assert "sample_time" in line and "multiple of the base step 0.015 s" in line
+    lines = laws.splitlines()
+    at = next(i for i in range(record_line(laws, "fcl"), len(lines)) if 'name="sample_time"' in lines[i]) + 1
+    assert line.startswith(f"{Path(shipped_database_dir()) / 'control_laws.xml'}:{at}:")  # the parameter's line
+    assert "block 'fcl' (control_laws): parameter 'sample_time'" in line and "record 'fcl'" not in line
+    assert "multiple of the base step 0.015 s (scenario " in line
 
 
 def test_a_fault_of_a_type_nothing_computes_is_said_once(tmp_path, capsys):

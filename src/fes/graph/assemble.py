@@ -327,17 +327,25 @@ def _block_problems(exc: FesError, rec: Record) -> list[Problem]:
     """The problems of the error a block's constructor raised, each where it lies: one located in another
     record (a fault attached to the block, a record it reads) keeps that record's file and line, and names the
     block where its message does not; one without a location (a parameter of the block's own) is the block's
-    record's."""
+    record's, at the parameter's line where the error names a parameter the record gives."""
     own = f"record {rec.id!r} ({rec.type})"
+    here = rec.location
+    given = rec.parameters.get(getattr(exc, "parameter", None) or "")
+    if given is not None and given.origin != "default" and given.location.line:
+        here = given.location
+
+    def named(message: str) -> str:  # (a ParameterError's text names its block already)
+        return message if repr(rec.id) in message else f"{own}: {message}"
+
     problems = getattr(exc, "problems", None)
     if problems is None:  # a plain FesError, perhaps at a place of its own
         problems = [Problem(exc.location or Location(), exc.message, "parameter")]
     if all(p.location == Location() for p in problems):
-        return [Problem(rec.location, f"{own}: {exc.message}", "parameter")]
+        return [Problem(here, named(exc.message), "parameter")]
     out = []
     for p in problems:
         if p.location == Location():
-            out.append(Problem(rec.location, f"{own}: {p.message}", p.code))
+            out.append(Problem(here, named(p.message), p.code))
         elif repr(rec.id) in p.message:
             out.append(p)
         else:
