@@ -202,6 +202,16 @@ def test_a_resumed_campaign_records_each_session_of_its_driver(serial, tmp_path)
     _, _, one = _sessions(serial)  # a campaign run at one go: one session, all of it
     assert [(x["executor"]["executor"], x["chunks_completed"], x["runs_completed"]) for x in one] == \
         [("serial", 4, 14)]
+    # the figures of merit carry them, and the report's provenance says what ran each part
+    from fes.fom import assess
+    from fes.report.tables import sessions_statement
+
+    prov = assess(out).document["provenance"]
+    assert [x["runs_completed"] for x in prov["sessions"]] == [12, 2]
+    said = sessions_statement(prov)
+    assert said.startswith("first: serial (1 worker) from ") and ", 3 chunks, 12 runs; resume 1: processes " \
+        "(2 workers) from " in said and said.endswith(", 1 chunk, 2 runs")
+    assert sessions_statement(assess(serial).document["provenance"]) == "serial (1 worker)"
 
 
 def test_a_damaged_plan_is_written_again_and_the_finished_chunks_kept(serial, tmp_path, capsys):

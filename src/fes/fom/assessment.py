@@ -209,6 +209,9 @@ def assess(source: str | os.PathLike | CampaignResults, *, robustness_bins: int 
             "platform": prov.get("platform"), "python": prov.get("python"),
             "packages": _json_attr(prov.get("packages"), {}), "fingerprint": res.attrs.get("fingerprint"),
             "plugins": _json_attr(prov.get("plugins"), []),
+            "executor": _json_attr(prov.get("executor"), None),
+            # each driver session (the first run, each --resume), where the results file records them
+            "sessions": _json_attr(prov.get("sessions"), []),
         },
         "definitions": DEFINITIONS,
         "scenarios": scenarios,

@@ -180,10 +180,34 @@ def provenance(a: Assessment) -> tuple[list[str], list[list[str]]]:
         ["host, platform, Python", f"{p.get('host')}, {p.get('platform')}, {p.get('python')}"],
         ["packages", ", ".join(f"{k} {v}" for k, v in sorted((p.get("packages") or {}).items()))],
         ["plugins", ", ".join(p.get("plugins") or []) or "none"],
+        ["executor", sessions_statement(p)],
         ["fingerprint", str(p.get("fingerprint"))],
         ["runs", ", ".join(f"{v} {k}" for k, v in doc["run_status"].items())],
     ]
     return ["item", "value"], rows
+
+
+def _executor(e) -> str:
+    """``{"executor": "processes", "workers": 2}`` as ``processes (2 workers)``."""
+    if not isinstance(e, dict):
+        return str(e) if e else "?"
+    n = e.get("workers")
+    where = f", {e['scheduler']}" if e.get("scheduler") else ""
+    return f"{e.get('executor', '?')} ({n} worker{'s' if n != 1 else ''}{where})"
+
+
+def sessions_statement(p: dict) -> str:
+    """What ran the campaign: its executor, or each driver session (a run killed and resumed, perhaps on
+    another executor) with what it completed."""
+    sessions = p.get("sessions") or []
+    if len(sessions) <= 1:
+        return _executor(sessions[0].get("executor") if sessions else p.get("executor"))
+    def count(n, what):
+        return f"{n} {what}{'' if n == 1 else 's'}"
+
+    return "; ".join(f"{'first' if i == 0 else f'resume {i}'}: {_executor(s.get('executor'))} from {s.get('started')}, "
+                     f"{count(s.get('chunks_completed', '?'), 'chunk')}, {count(s.get('runs_completed', '?'), 'run')}"
+                     for i, s in enumerate(sessions))
 
 
 def masking_statement(doc: dict) -> str:
