@@ -149,9 +149,9 @@ def test_benchmark_says_why_it_does_not_take_a_results_file_again(tmp_path, caps
     assert main([*base, *mine]) == 2
     err = capsys.readouterr().err
     assert "reusing" not in err, err
-    assert (f"{out / 'results.h5'} holds campaign 'c_fixture' with the same designs, settings and database files: "
-            f"so the code or filter file of one of its designs ({DATA / 'designs.py'} of d_monitor; mine.py of "
-            "design_trackingmonitor) or a plugin block's code has changed since") in err, err
+    # the file keeps each design's code hashes: the one edited is named (d_monitor's file is the same)
+    assert (f"{out / 'results.h5'} holds campaign 'c_fixture' with the same designs, settings and database files, "
+            "but the code or filter file of design design_trackingmonitor changed since") in err, err
     assert main([*base, "--samples", "2", *mine]) == 2
     assert "with other samples (1 there; 2 here)" in capsys.readouterr().err
     assert main(base) == 2

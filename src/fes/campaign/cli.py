@@ -168,21 +168,23 @@ def subset(spec, args):
     return dataclasses.replace(spec, **changes) if changes else spec
 
 
-def _stored(output: Path) -> tuple[dict, dict] | None:
-    """The campaign settings and provenance that ``output`` holds, where the runner compares them: the plan of
-    its parts folder when there is one, else the results file; None where neither can be read."""
+def _stored(output: Path) -> tuple[dict, dict, dict] | None:
+    """The campaign settings, provenance and code hashes (:attr:`fes.campaign.runner.Plan.code`; {} in files
+    written before they were kept) that ``output`` holds, where the runner compares them: the plan of its parts
+    folder when there is one, else the results file; None where neither can be read."""
     from .store import PartsFolder, parts_dir
 
     folder = PartsFolder(parts_dir(output))
     if folder.path.is_dir():
         plan = folder.plan_or_none()
-        return None if plan is None else (plan.get("campaign", {}), plan.get("provenance", {}))
+        return None if plan is None else (plan.get("campaign", {}), plan.get("provenance", {}), plan.get("code", {}))
     try:
         import h5py
 
         with h5py.File(output, "r") as f:
             prov = dict(f["provenance"].attrs)
-        return json.loads(prov["campaign"]), {"database_files": json.loads(prov.get("database_files", "[]"))}
+        return (json.loads(prov["campaign"]), {"database_files": json.loads(prov.get("database_files", "[]"))},
+                json.loads(prov.get("code", "{}")))
     except (OSError, KeyError, ValueError):
         return None
 
@@ -194,13 +196,13 @@ def _listed(values) -> str:
 
 
 def mismatch(output, spec, db) -> str | None:
-    """What differs between the campaign ``output`` holds and ``spec`` on ``db``, as far as the stored settings
-    and provenance tell (the fingerprint also covers the designs' code and filter files and the plugin blocks'
-    code, whose hashes are not kept): one phrase, or None where nothing stored can be read."""
+    """What differs between the campaign ``output`` holds and ``spec`` on ``db``, as far as the stored settings,
+    provenance and code hashes tell (a file written before the hashes were kept: the files the designs read, one
+    of which changed): one phrase, or None where nothing stored tells.""" 
     stored = _stored(Path(output))
     if stored is None:
         return None
-    there, prov = stored
+    there, prov, code = stored
     here = spec.as_dict()
     if there.get("id") != spec.id:
         return f"the results of campaign {there.get('id')!r}, not of {spec.id!r}"
@@ -219,6 +221,10 @@ def mismatch(output, spec, db) -> str | None:
             causes.append(f"database files {what} ({', '.join(paths[:3])}{' ...' if len(paths) > 3 else ''})")
     if causes:
         return f"campaign {spec.id!r} with " + ", ".join(causes)
+    if code:  # a file that keeps the code hashes: they tell, or what differs is none of what it records
+        changed = _changed_code(code, spec, db)
+        return f"campaign {spec.id!r} with the same designs, settings and database files, but {changed}" \
+            if changed else None
     import os
 
     from ..fdd.registry import is_file_spec, spec_path
@@ -239,6 +245,28 @@ def mismatch(output, spec, db) -> str | None:
     return (f"campaign {spec.id!r} with the same designs, settings and database files: so the code or filter "
             "file of one of its designs" + (f" ({which})" if which else "") + " or a plugin block's code has "
             "changed since (the results keep no hashes of them to say which)")
+
+
+def _changed_code(stored: dict, spec, db) -> str | None:
+    """Which designs' code or filter files, and which plugin block types' code, hash otherwise now than in
+    ``stored`` (the code hashes a results file keeps), said as a phrase; None where the file keeps none, or
+    they all agree (or the campaign cannot be planned here to tell)."""
+    if not stored:
+        return None
+    from ..errors import FesError
+    from .runner import plan_campaign
+
+    try:
+        now = plan_campaign(db, spec).code
+    except FesError:
+        return None
+    said = []
+    for kind, what in (("designs", "the code or filter file of design"), ("plugins", "the code of plugin block")):
+        old, new = stored.get(kind, {}), now.get(kind, {})
+        differ = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        if differ:
+            said.append(f"{what}{'s' if len(differ) > 1 else ''} {', '.join(differ)} changed since")
+    return "; ".join(said) or None
 
 
 def add_strict_option(p) -> None:

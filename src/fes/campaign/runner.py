@@ -77,6 +77,10 @@ class Plan:
     fingerprint: str
     #: what the driver tells before it flies (a closed-loop design whose outputs nothing reads)
     notes: list[str] = field(default_factory=list)
+    #: the hashes of the files the runs depend on besides the database, which the fingerprint covers: each
+    #: design's (its module, its filter file) and each plugin block type's (kept so that a refused resume can
+    #: say which changed)
+    code: dict[str, dict[str, list[str]]] = field(default_factory=dict)
 
     @property
     def design_index(self) -> dict[str, int]:
@@ -103,6 +107,7 @@ class Plan:
                 "requirements": s.requirements,
             } for s in self.scenarios],
             "provenance": provenance,
+            "code": self.code,
         }
 
 
@@ -370,7 +375,8 @@ def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) 
     h.update(json.dumps([[g.designs, g.closed_loop] for g in groups]).encode())
     h.update(json.dumps(code, sort_keys=True).encode())  # a design's code or filter file edited: not the same runs
     # a plugin block's code edited: not the same runs either
-    h.update(json.dumps(_plugin_hashes(a.graph for a in probes.values()), sort_keys=True).encode())
+    plugin_code = _plugin_hashes(a.graph for a in probes.values())
+    h.update(json.dumps(plugin_code, sort_keys=True).encode())
     h.update(json.dumps([[s.id, s.group_dimensions, s.logs, s.duration, s.decimation] for s in scenarios],
                         sort_keys=True).encode())
     h.update(json.dumps([[c.start, c.stop] for c in lay.chunks]).encode())  # a shard belongs to one layout
@@ -384,7 +390,8 @@ def plan_campaign(db: Database, spec: CampaignSpec, probes: dict | None = None) 
             notes.append(f"design {d!r} declares closed_loop, but no block of {', '.join(unread)} reads its outputs: "
                          "it flies a simulation of its own that it does not change (a scenario wires its outputs "
                          f"into the aircraft, a link to \"{d}.PORT\" on the input they act on: docs/designs.md)")
-    return Plan(spec, tuple(groups), scenarios, list(designs.values()), lay, h.hexdigest(), notes)
+    return Plan(spec, tuple(groups), scenarios, list(designs.values()), lay, h.hexdigest(), notes,
+                {"designs": code, "plugins": plugin_code})
 
 
 def _tasks(plan: Plan, pending: Sequence[int]):

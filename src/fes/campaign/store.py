@@ -666,7 +666,7 @@ def _write_provenance(out: h5py.File, plan: dict, sessions: list[dict] | None = 
         campaign=json.dumps(plan["campaign"], sort_keys=True), packages=json.dumps(p["packages"], sort_keys=True),
         database_files=json.dumps(p["database_files"]), database_paths=json.dumps(p["database_paths"]),
         plugins=json.dumps(p["plugins"]), seed=plan["campaign"]["seed"], fingerprint=plan["fingerprint"],
-        groups=json.dumps(plan["groups"]),
+        groups=json.dumps(plan["groups"]), code=json.dumps(plan.get("code", {}), sort_keys=True),
     )
 
 
