@@ -198,7 +198,7 @@ def _listed(values) -> str:
 def mismatch(output, spec, db) -> str | None:
     """What differs between the campaign ``output`` holds and ``spec`` on ``db``, as far as the stored settings,
     provenance and code hashes tell (a file written before the hashes were kept: the files the designs read, one
-    of which changed): one phrase, or None where nothing stored tells.""" 
+    of which changed): one phrase, or None where nothing stored tells."""
     stored = _stored(Path(output))
     if stored is None:
         return None
