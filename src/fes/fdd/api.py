@@ -601,8 +601,11 @@ def setting_problems(db) -> list[Problem]:
             if declared:
                 units = rec.parameters.get("residual_units")
                 at_units = units.location if units is not None and units.origin != "default" else None
-                out.extend(Problem((at_units if at_units and ("residual unit" in p or "residual_units" in p) else None) or rec.location,
-                                   f"design record {rec.id!r}: {p}", "design") for p in declared)
+
+                def where(why: str):  # (a residual unit's problem at the residual_units line the record gives)
+                    return at_units if at_units and ("residual unit" in why or "residual_units" in why) else rec.location
+
+                out.extend(Problem(where(p), f"design record {rec.id!r}: {p}", "design") for p in declared)
                 continue
             fixed = set(cls.FIXED_PARAMETERS)
             unknown = [name for name in rec.parameters if name not in fixed and name not in design.settings]

@@ -228,20 +228,22 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
         if mode is None:
             if rec.type.startswith("fault."):
                 raise FaultError.single(f"fault {rec.id!r} on {target} has type {rec.type!r}, which no fault model "
-                                        f"implements; "
-                                        f"known: {', '.join(sorted(FAULT_MODES))}", rec.location, "fault")
+                                        f"implements; known: {', '.join(sorted(FAULT_MODES))}", rec.location, "fault")
             continue  # another kind of attachment (an FDD setting): not ours
         why = accepts(mode)
         if why:
             raise FaultError.single(f"fault {rec.id!r} ({rec.type}) targets {block.name!r}: {why}", rec.location,
                                     "fault")
         params = att.params
+
+        def bad(why: str) -> FaultError:  # (at the fault's line, naming the fault and its block)
+            return FaultError.single(f"fault {rec.id!r} ({rec.type}) on {target}: {why}", rec.location, "fault")
+
         values: dict[str, np.ndarray] = {}
         texts: dict[str, str] = {}
         for name in ("onset", "enable", *mode.parameters):
             if name not in params:
-                raise FaultError.single(f"fault {rec.id!r} ({rec.type}) on {target} lacks the parameter {name!r}", rec.location,
-                                        "fault")
+                raise bad(f"lacks the parameter {name!r}")
             v = params[name]
             if isinstance(v, str):
                 texts[name] = v.strip()
@@ -250,23 +252,19 @@ def injections(block: Block, attachments: Sequence, accepts: Callable[[FaultMode
             if a.ndim == 0:
                 a = np.full(n, float(a))
             if a.ndim != 1:
-                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} must be a scalar per run",
-                                        rec.location, "fault")
+                raise bad(f"parameter {name!r} must be a scalar per run")
             a = np.broadcast_to(a, (n,)) if a.shape[0] == 1 else a
             if a.shape[0] != n:
-                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} has {a.shape[0]} rows, expected "
-                                        f"one per run ({n})", rec.location, "fault")
+                raise bad(f"parameter {name!r} has {a.shape[0]} rows, expected one per run ({n})")
             if not np.all(np.isfinite(a)):
-                raise FaultError.single(f"fault {rec.id!r} on {target}: parameter {name!r} must be finite", rec.location,
-                                        "fault")
+                raise bad(f"parameter {name!r} must be finite")
             values[name] = np.ascontiguousarray(a, dtype=float)
         enable = values.pop("enable")
         if not np.all((enable == 0) | (enable == 1)):
-            raise FaultError.single(f"fault {rec.id!r} on {target}: enable must be 0 or 1 in every run (a choice of 0 and 1 "
-                                    "mixes faulty and healthy runs)", rec.location, "fault")
+            raise bad("enable must be 0 or 1 in every run (a choice of 0 and 1 mixes faulty and healthy runs)")
         onset = values.pop("onset")
         if np.any(onset < 0):
-            raise FaultError.single(f"fault {rec.id!r} on {target}: onset must be >= 0 s", rec.location, "fault")
+            raise bad("onset must be >= 0 s")
         inj = Injection(rec.id, rec.type, mode, onset, enable == 1, values, texts, rec.location, target)
         _check_values(inj)
         _check_nyquist(inj, rec, block.ctx.base_step)
