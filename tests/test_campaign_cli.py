@@ -175,6 +175,19 @@ def test_status_of_a_campaign_in_progress_says_how_to_complete_it(tmp_path, caps
     line = _resume_command(plan, tmp_path / "r.h5")
     assert line == (f"fes campaign run toy_mc --db /d/a.xml --db '/d/my db.xml' --plugin /p/blocks.py "
                     f"-o {tmp_path / 'r.h5'} --resume")
+    # one started with --samples and --scenario is completed by the same campaign, not the record's
+    from dataclasses import replace
+
+    from fes.campaign.spec import CampaignSpec
+    from fes.db import load
+
+    spec = CampaignSpec.from_db(load(None), "benchmark")
+    shorter = replace(spec, samples=3, scenarios=(spec.scenarios[2], spec.scenarios[4]))
+    assert _resume_command({"campaign": shorter.as_dict(), "provenance": {}}, tmp_path / "r.h5") == (
+        f"fes campaign run benchmark --samples 3 --scenario {spec.scenarios[2]} --scenario {spec.scenarios[4]} "
+        f"-o {tmp_path / 'r.h5'} --resume")
+    assert _resume_command({"campaign": spec.as_dict(), "provenance": {}}, tmp_path / "r.h5") == (
+        f"fes campaign run benchmark -o {tmp_path / 'r.h5'} --resume")
 
 
 def test_not_a_results_file(tmp_path, capsys):

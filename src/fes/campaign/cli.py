@@ -366,7 +366,7 @@ def _status(args) -> int:
               f"done ({counts})")
     else:
         print(f"{s['file']}: campaign {s['campaign']}, in progress: {s['chunks_done']} of {s['n_chunks']} chunks "
-              f"done ({counts}); complete it with (adding any --design, --samples or --scenario it was started "
+              f"done ({counts}); complete it with (adding any --design it was started "
               f"with):\n  {s['resume']}")
     for e in s["failed_examples"]:
         print(f"  run {e['run']} ({e['scenario']}): {e['status']}: {e['error']}")

@@ -794,15 +794,24 @@ def status_summary(path: str | os.PathLike) -> dict:
 
 def _resume_command(plan: dict, path: Path) -> str:
     """The ``fes campaign run`` that completes the campaign in progress: its databases and plugins as it was
-    started with (the plan's provenance), its file, ``--resume``."""
+    started with (the plan's provenance), the ``--samples`` and ``--scenario`` that made it differ from its
+    record, its file, ``--resume``. (A design added with ``--design`` is not told apart from the record's.)"""
     import shlex
 
-    prov = plan.get("provenance", {})
-    words = ["fes", "campaign", "run", plan["campaign"]["id"]]
+    prov, campaign = plan.get("provenance", {}), plan["campaign"]
+    words = ["fes", "campaign", "run", campaign["id"]]
     for p in prov.get("database_paths") or []:
         words += ["--db", p]
     for p in prov.get("plugins") or []:
         words += ["--plugin", p]
+    record = campaign.get("record") or {}
+    given = (record.get("parameters") or {}).get("samples", {}).get("value")
+    if given is not None and "samples" in campaign and int(given) != int(campaign["samples"]):
+        words += ["--samples", str(campaign["samples"])]
+    listed = [lk.get("to") for lk in record.get("links") or [] if lk.get("role") == "scenario"]
+    if listed and "scenarios" in campaign and list(campaign["scenarios"]) != listed:
+        for sid in campaign["scenarios"]:
+            words += ["--scenario", sid]
     return shlex.join(words + ["-o", str(path), "--resume"])
 
 
