@@ -1,6 +1,7 @@
 """The conformance suite: a good design passes, each deliberately broken design fails the check for its fault."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -384,8 +385,9 @@ def test_cli_a_design_far_slower_than_real_time_is_stopped_early(tmp_path, capsy
     code = main(["check-design", spec, *db_args(), "--runs", "2"])
     out = capsys.readouterr().out
     assert code == 1 and time.monotonic() - t0 < 20, out
-    assert "FAIL  steps and outputs  step call 5 (t = 0.08 s): 0.15 s a step for 2 runs" in out, out
-    assert "slower than real time, and the suite would take some 8 min; stopped" in out, out
+    # (the time a step took is measured: 0.15 s of sleep, a few ms more on a loaded machine)
+    assert re.search(r"FAIL  steps and outputs  step call 5 \(t = 0\.08 s\): 0\.1[5-9]\d* s a step for 2 runs", out), out
+    assert re.search(r"slower than real time, and the suite would take some (8|9|10) min; stopped", out), out
 
 
 def test_cli_a_design_whose_constructor_hangs_fails_after_the_timeout(tmp_path, capsys):
