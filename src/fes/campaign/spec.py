@@ -371,8 +371,7 @@ def parameter_location(db: Database | None, spec: CampaignSpec, name: str, to: s
     if to is not None:
         links = [lk for lk in rec.role_links(name) if lk.to == to]
         return links[0].location if links and links[0].location != Location() else spec.location
-    p = rec.parameters.get(name)
-    return p.location if p is not None and p.origin != "default" and p.location != Location() else spec.location
+    return rec.given_at(name)
 
 
 def campaigns(db: Database) -> list[CampaignSpec | CampaignError]:

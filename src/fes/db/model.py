@@ -168,6 +168,12 @@ class Record:
     def role_links(self, role: str) -> list[Link]:
         return [link for link in self.links if link.role == role]
 
+    def given_at(self, name: str) -> Location:
+        """Where the record gives parameter ``name`` (its line), for a message that blames the value; the
+        record's own line where it gives none (a catalogue default, or a record made in Python)."""
+        p = self.parameters.get(name)
+        return p.location if p is not None and p.origin != "default" and p.location.line else self.location
+
 
 @dataclass
 class Table:

@@ -599,27 +599,23 @@ def setting_problems(db) -> list[Problem]:
         try:
             declared = declaration_problems(design)
             if declared:
-                units = rec.parameters.get("residual_units")
-                at_units = units.location if units is not None and units.origin != "default" else None
-
                 def where(why: str):  # (a residual unit's problem at the residual_units line the record gives)
-                    return at_units if at_units and ("residual unit" in why or "residual_units" in why) else rec.location
+                    return rec.given_at("residual_units") if "residual unit" in why or "residual_units" in why \
+                        else rec.location
 
                 out.extend(Problem(where(p), f"design record {rec.id!r}: {p}", "design") for p in declared)
                 continue
             fixed = set(cls.FIXED_PARAMETERS)
             unknown = [name for name in rec.parameters if name not in fixed and name not in design.settings]
-            for name in unknown:
-                p = rec.parameters[name]
-                out.append(Problem(p.location or rec.location, undeclared_settings(rec.id, design, [name]),
+            for name in unknown:  # (at its line; a catalogue default's is its type's declaration of it)
+                out.append(Problem(rec.parameters[name].location, undeclared_settings(rec.id, design, [name]),
                                    "parameter"))
             out.extend(record_setting_problems(rec, design))
             if any(a.target for a in design.alarm_classes):
                 if not targets:
                     targets.append(alarm_vocabulary(db)[1])
-                given = rec.parameters.get("alarm_classes")
-                where = given.location if given is not None and given.origin != "default" else rec.location
-                out.extend(Problem(where or rec.location, f"design record {rec.id!r}: alarm class {why}", "alarm")
+                out.extend(Problem(rec.given_at("alarm_classes"), f"design record {rec.id!r}: alarm class {why}",
+                                   "alarm")
                            for why in missing_targets(design, targets[0]))
             if isinstance(design, StateSpaceDesign):
                 verdict, radius = stability(design.filter)
@@ -641,9 +637,7 @@ def setting_problems(db) -> list[Problem]:
 def _unmade(rec, exc: FesError) -> list[Problem]:
     """The problems of a design record whose design cannot be made, at its ``plugin`` parameter's line where the
     record gives one, each once."""
-    plugin = rec.parameters.get("plugin")
-    where = plugin.location if plugin is not None and plugin.origin != "default" and plugin.location else \
-        rec.location
+    where = rec.given_at("plugin")
     messages = [p.message for p in exc.problems] if getattr(exc, "problems", None) else [exc.message]
     prefix = f"design record {rec.id!r}"
     return [Problem(where, m if m.startswith(prefix) else f"{prefix}: {m}", "design")

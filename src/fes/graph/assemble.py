@@ -329,10 +329,7 @@ def _block_problems(exc: FesError, rec: Record) -> list[Problem]:
     block where its message does not; one without a location (a parameter of the block's own) is the block's
     record's, at the parameter's line where the error names a parameter the record gives."""
     own = f"record {rec.id!r} ({rec.type})"
-    here = rec.location
-    given = rec.parameters.get(getattr(exc, "parameter", None) or "")
-    if given is not None and given.origin != "default" and given.location.line:
-        here = given.location
+    here = rec.given_at(getattr(exc, "parameter", None) or "")
 
     def named(message: str) -> str:  # (a ParameterError's text names its block already)
         return message if repr(rec.id) in message else f"{own}: {message}"
