@@ -50,6 +50,7 @@ from ..db.units import UNITS
 from ..db.catalogue import suggest
 from ..errors import AssemblyError, FesError, UsageError, user_line
 from ..graph.block import Block, BlockContext, Params
+from ..words import counted
 from .api import API_VERSION, DESIGN_ERRORS, Design, DesignBlock, DesignContext, check_outputs, design_raised
 from .bus import Bus
 from .isolation import CALL_TIMEOUT, IsolatedDesign, WorkerTimeout
@@ -486,9 +487,9 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         report.add("declarations", FAIL, "\n".join(problems))
         return
     n_res, n_alarm, n_est = len(design.residuals), len(design.alarms), len(design.estimates)
-    report.add("declarations", PASS, f"{_n(len(design.inputs), 'input')}, {_n(n_res, 'residual')}, "
-               f"{_n(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
-               f"{_n(n_est, 'estimate')}, sample time {design.sample_time:g} s")
+    report.add("declarations", PASS, f"{counted(len(design.inputs), 'input')}, {counted(n_res, 'residual')}, "
+               f"{counted(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
+               f"{counted(n_est, 'estimate')}, sample time {design.sample_time:g} s")
     if not timer.active and not isinstance(design, IsolatedDesign):
         report.add("time limit", INFO, "none in process here (no SIGALRM on this platform, or not the main "
                    "thread): a call that hangs hangs the suite; isolate the design to bound its calls")
@@ -700,10 +701,6 @@ def _too_slow(timed: list[float], n_runs: int, n_steps: int, sample_time: float)
     return (f"{per_step:.3g} s a step for {n_runs} runs, {sample_time * n_runs / per_step:.3g}x real time per run: "
             f"slower than real time, and the suite would take some {expected / 60:.0f} min; stopped (fewer "
             "--runs or a shorter --duration checks the rest)")
-
-
-def _n(k: int, one: str, many: str | None = None) -> str:
-    return f"{k} {one if k == 1 else many or one + 's'}"
 
 
 def _same(X, Y):

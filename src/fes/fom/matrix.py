@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import math
 
+from ..words import counted
+
 MET, NOT_MET, NA = "met", "not met", "n/a"
 
 #: figures of merit, the matrix's columns
@@ -155,17 +157,14 @@ def not_clean_reasons(entry: dict) -> list[str]:
     """Why a :func:`leaderboard` entry is not clean, in words, from what its ``key`` counts: idle (it addresses
     none of the campaign's fault scenarios while another design does), then each kind of violation (missed
     detections, runs with a false alarm, runs in which the design failed); empty for a clean entry."""
-    def plural(n: int, one: str, many: str) -> str:
-        return f"{n} {one if n == 1 else many}"
-
     out = []
     if entry["key"][1]:
         out.append("idle: it addresses none of the campaign's fault scenarios")
     missed, fa, failed = (int(entry.get(k, 0)) for k in ("missed", "false_alarm_runs", "failed_runs"))
     if missed:
-        out.append(plural(missed, "missed detection", "missed detections"))
+        out.append(counted(missed, "missed detection"))
     if fa:
-        out.append("a false alarm in " + plural(fa, "run", "runs"))
+        out.append("a false alarm in " + counted(fa, "run"))
     if failed:
-        out.append("failed in " + plural(failed, "run", "runs") + " (not scored)")
+        out.append("failed in " + counted(failed, "run") + " (not scored)")
     return out

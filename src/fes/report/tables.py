@@ -10,6 +10,7 @@ import json
 from ..fom.assessment import Assessment
 from ..fom.matrix import COLUMNS
 from ..fom.text import fmt
+from ..words import counted
 
 #: how the leaderboard ranks (:func:`fes.fom.matrix.leaderboard`), as the report says it
 LEADERBOARD_RULE = ("Ranked lexicographically, as the ADDSAFE assessment: first the designs with no missed detection, "
@@ -202,11 +203,8 @@ def sessions_statement(p: dict) -> str:
     sessions = p.get("sessions") or []
     if len(sessions) <= 1:
         return _executor(sessions[0].get("executor") if sessions else p.get("executor"))
-    def count(n, what):
-        return f"{n} {what}{'' if n == 1 else 's'}"
-
     return "; ".join(f"{'first' if i == 0 else f'resume {i}'}: {_executor(s.get('executor'))} from {s.get('started')}, "
-                     f"{count(s.get('chunks_completed', '?'), 'chunk')}, {count(s.get('runs_completed', '?'), 'run')}"
+                     f"{counted(s.get('chunks_completed', '?'), 'chunk')}, {counted(s.get('runs_completed', '?'), 'run')}"
                      for i, s in enumerate(sessions))
 
 
