@@ -115,18 +115,11 @@ def replaced_database_hint(exc: BaseException, db_paths) -> str | None:
                and (m := re.match(r"unknown record type '([^']+)'", p.message))}
     if not unknown:
         return None
-    from .db.catalogue import children
-    from .db.source import read_source
-    from .db.schema import shipped_database_dir
+    from .db import load, shipped_database_dir
 
-    shipped = shipped_database_dir()
-    types = set()
-    for f in sorted((shipped / "catalogue").glob("*.xml")):
-        src, _ = read_source(f, str(f))
-        for c in children(src.root, "catalogue") if src is not None else ():
-            types.update(t.get("name") for t in children(c, "type"))
-    if not unknown & types:
+    if not unknown & set(load(None).types):  # (the shipped database loads in a tenth of a second)
         return None
+    shipped = shipped_database_dir()
     return f"--db replaces the shipped database; add --db {shipped} (fes validate --help) to extend it"
 
 
