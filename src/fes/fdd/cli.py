@@ -154,8 +154,8 @@ def _linear(args) -> int:
         return 0
     kind = "continuous" if filt.dt == 0 else f"discrete at {filt.dt:g} s"
     reads = "modelled surface positions" if results[0][1].reads == "positions" else "commands"
-    print(f"{name}: {kind}, {counted(filt.n_states, 'state')}, {counted(filt.n_inputs, 'input')} (the measurements and the "
-          f"{reads}), {counted(filt.n_outputs, 'residual')}")
+    print(f"{name}: {kind}, {counted(filt.n_states, 'state')}, {counted(filt.n_inputs, 'input')} (the "
+          f"measurements and the {reads}), {counted(filt.n_outputs, 'residual')}")
     for m, r in results:
         c = m.condition
         print(f"on the design model at {c.get('trim', '?')} ({c.get('tas', float('nan')):g} m/s, "

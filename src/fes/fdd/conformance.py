@@ -488,7 +488,8 @@ def _run(report, subject, design, traces, n_runs, duration, seed, scenario_failu
         return
     n_res, n_alarm, n_est = len(design.residuals), len(design.alarms), len(design.estimates)
     report.add("declarations", PASS, f"{counted(len(design.inputs), 'input')}, {counted(n_res, 'residual')}, "
-               f"{counted(n_alarm, 'alarm class', 'alarm classes')} ({', '.join(a.name for a in design.alarm_classes)}), "
+               f"{counted(n_alarm, 'alarm class', 'alarm classes')} "
+               f"({', '.join(a.name for a in design.alarm_classes)}), "
                f"{counted(n_est, 'estimate')}, sample time {design.sample_time:g} s")
     if not timer.active and not isinstance(design, IsolatedDesign):
         report.add("time limit", INFO, "none in process here (no SIGALRM on this platform, or not the main "

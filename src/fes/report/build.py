@@ -57,9 +57,10 @@ def _sections(a: Assessment, progress=None, built=None) -> list[dict]:
          "text": "Residuals of every repetition (grey) against the nominal run (black), with the threshold the "
                  "design's rule applied (dashed): an adaptive threshold over time, the nominal run's and the "
                  "repetitions' middle 80 % as a band, a CUSUM's bound on the panel of its statistic, a fixed "
-                 "threshold as set; an axis holds 99.5 % of the samples and says where it clips; where a results file does not record the applied threshold, the design's threshold "
-                 "setting, which for an adaptive rule is only its base (the legend says which). Shaded: the "
-                 "masking time and the span of the fault onsets; a vertical line: the nominal run's onset.",
+                 "threshold as set; an axis holds 99.5 % of the samples and says where it clips; where a results "
+                 "file does not record the applied threshold, the design's threshold setting, which for an "
+                 "adaptive rule is only its base (the legend says which). Shaded: the masking time and the span "
+                 "of the fault onsets; a vertical line: the nominal run's onset.",
          "figures": []},
         {"anchor": "sweep-section", "title": "Detection time against the fault's parameters",
          "text": "Where the campaign varied a fault's parameters (a size on a grid, an uncertain size, a phase, a "

@@ -203,9 +203,9 @@ def sessions_statement(p: dict) -> str:
     sessions = p.get("sessions") or []
     if len(sessions) <= 1:
         return _executor(sessions[0].get("executor") if sessions else p.get("executor"))
-    return "; ".join(f"{'first' if i == 0 else f'resume {i}'}: {_executor(s.get('executor'))} from {s.get('started')}, "
-                     f"{counted(s.get('chunks_completed', '?'), 'chunk')}, {counted(s.get('runs_completed', '?'), 'run')}"
-                     for i, s in enumerate(sessions))
+    return "; ".join(f"{'first' if i == 0 else f'resume {i}'}: {_executor(s.get('executor'))} from "
+                     f"{s.get('started')}, {counted(s.get('chunks_completed', '?'), 'chunk')}, "
+                     f"{counted(s.get('runs_completed', '?'), 'run')}" for i, s in enumerate(sessions))
 
 
 def masking_statement(doc: dict) -> str:
